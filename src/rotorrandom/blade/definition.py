@@ -27,6 +27,7 @@ from pydantic import Field, field_validator
 
 from rotorrandom.cases import CaseModel, read_toml, validate
 from rotorrandom.errors import CaseError, InputError
+from rotorrandom.quantities import Quantity
 
 if TYPE_CHECKING:
     from rotorrandom.blade.elements import ElementModel
@@ -39,6 +40,20 @@ Units = Literal["SI", "nondimensional"]
 """Unit system of a blade's numbers."""
 TensionMoment = Literal["lumped", "report"]
 """Tension moment of eq. 4.1.6: centrifugal force at the mass point, or T_n as printed."""
+
+#: Number of rigid elements of the Section 4.1 model (at least 2; above 1000 the
+#: 2m-state systems no longer fit the exact solvers' dense algebra).
+ELEMENTS = Quantity(
+    "elements", integer=True, minimum=2, maximum=1000, description="number of rigid elements m"
+)
+#: Rotor speed Omega [rad/s] (0: the non-rotating blade; a hinged blade needs > 0).
+ROTOR_SPEED = Quantity("rotor_speed", "rad s-1", minimum=0.0, description="rotor speed Omega")
+#: Air density rho (0: the blade in vacuum, no aerodynamic damping).
+AIR_DENSITY = Quantity("air_density", "kg m-3", minimum=0.0, description="air density rho")
+#: Lift-curve slope a of the blade section (5.7 in the report, Appendix C).
+LIFT_SLOPE = Quantity(
+    "lift_slope", "rad-1", minimum=0.0, minimum_open=True, description="lift-curve slope a"
+)
 
 _DATA = Path(__file__).resolve().parent.parent / "data"
 

@@ -25,12 +25,39 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorrandom.errors import InputError, RotorRandomWarning
+from rotorrandom.quantities import Quantity
 
 __all__ = [
+    "ADVANCE_RATIO",
     "LINEAR_THEORY_ADVANCE_RATIO",
+    "LOCK_NUMBER",
     "FlappingEquation",
     "angle_of_attack_spectrum",
 ]
+
+#: The Lock number gamma = rho a c R^4 / I_b of a rotor blade (every rotor model of the
+#: package). Helicopter and wind-turbine blades have 2 to 20; above 100 the flap
+#: equations are so stiff that nothing meaningful is computed (issue 15: 1e8, 1e300).
+LOCK_NUMBER = Quantity(
+    "lock_number",
+    "1",
+    minimum=0.0,
+    minimum_open=True,
+    maximum=100.0,
+    description="Lock number gamma = rho a c R^4 / I_b",
+)
+
+#: The advance ratio mu = V cos(alpha) / (Omega R). No rotor flies beyond a few; the
+#: limit is the one hard limit of every model (the flap equations' own stability
+#: boundaries, e.g. mu = 2.74 for eq. 3.1.1 at Lock number 4, lie below it). Where a
+#: theory's validity ends below it, that theory warns (LINEAR_THEORY_ADVANCE_RATIO).
+ADVANCE_RATIO = Quantity(
+    "advance_ratio",
+    "1",
+    minimum=0.0,
+    maximum=10.0,
+    description="advance ratio mu = V / (Omega R)",
+)
 
 #: Advance ratio up to which the report considers eq. 3.1.1 valid (Section 3.1 and
 #: Appendix B: "valid up to about mu = 0.3").

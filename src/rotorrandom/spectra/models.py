@@ -9,6 +9,7 @@ from typing import Literal
 import numpy as np
 
 from rotorrandom.errors import InputError
+from rotorrandom.quantities import Quantity
 from rotorrandom.spectra._checks import (
     _FREQUENCY_UNITS,
     _TAIL_RULES,
@@ -20,6 +21,23 @@ from rotorrandom.spectra._checks import (
 )
 from rotorrandom.spectra.base import Spectrum
 from rotorrandom.spectra.filters import ShapingFilter, _balanced_tf2ss
+
+#: RMS gust velocity sigma_w of the Dryden and von Karman forms.
+GUST_SIGMA = Quantity(
+    "sigma", "m s-1", minimum=0.0, minimum_open=True, description="RMS gust velocity sigma_w"
+)
+#: Turbulence scale length L of the Dryden and von Karman forms.
+SCALE_LENGTH = Quantity(
+    "scale_length", "m", minimum=0.0, minimum_open=True, description="turbulence scale length L"
+)
+#: Airspeed V that convects the frozen turbulence (Taylor's hypothesis).
+AIRSPEED = Quantity(
+    "airspeed", "m s-1", minimum=0.0, minimum_open=True, description="airspeed V"
+)
+#: Bandwidth b of the first-order spectrum b^2 / (b^2 + w^2), in its frequency unit.
+BANDWIDTH = Quantity(
+    "bandwidth", "1", minimum=0.0, minimum_open=True, description="first-order bandwidth b"
+)
 
 
 class FirstOrder(Spectrum):

@@ -1,0 +1,93 @@
+"""The ``[gust]`` table: the one place a gust spectrum is built from user input.
+
+Both the ``[gust]`` table of a blade case and the ``rotorrandom spectrum``
+command describe a gust by these keys, and :meth:`GustCase.build` is the one
+factory that turns them into a :class:`~rotorrandom.spectra.Spectrum`::
+
+    [gust]
+    spectrum = "first-order"     # or "dryden", "von-karman"
+    component = "vertical"       # dryden / von-karman: or "longitudinal"
+    sigma = 1.0                  # RMS gust velocity [m/s]
+    bandwidth_per_rev = 0.5      # first-order: b = bandwidth_per_rev * Omega (report Fig. 2)
+    scale_length = 30.0          # dryden / von-karman: L [m]
+    airspeed = 10.0              # dryden / von-karman: V [m/s]
+    correlation = "full"         # spanwise: "exponential", "von-karman"
+    spanwise_scale = 2.0         # correlation length along the span [m]
+    convection_speed = 10.0      # optional: frequency-dependent von Karman coherence [m/s]
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from rotorrandom.cases.base import CaseModel
+from rotorrandom.options import Correlation, GustComponent, GustSpectrum
+from rotorrandom.spectra.models import AIRSPEED, BANDWIDTH, GUST_SIGMA, SCALE_LENGTH
+
+__all__ = ["GustCase"]
+
+
+
+class GustCase(CaseModel):
+    """The ``[gust]`` table (every key optional)."""
+
+    spectrum: GustSpectrum = "first-order"
+    component: GustComponent = "vertical"
+    sigma: GUST_SIGMA.annotated() = 1.0  # type: ignore[valid-type]
+    bandwidth_per_rev: BANDWIDTH.annotated(  # type: ignore[valid-type]
+        description="first-order bandwidth b [per rev]: b = bandwidth_per_rev * Omega"
+    ) = 0.5
+    scale_length: SCALE_LENGTH.annotated() = 30.0  # type: ignore[valid-type]
+    airspeed: AIRSPEED.annotated() = 10.0  # type: ignore[valid-type]
+    correlation: Correlation = "full"
+    spanwise_scale: SCALE_LENGTH.annotated(  # type: ignore[valid-type]
+        optional=True, description="spanwise correlation length [m]"
+    ) = None
+    convection_speed: AIRSPEED.annotated(  # type: ignore[valid-type]
+        optional=True, description="convection speed of the frequency-dependent coherence"
+    ) = None
+
+    def build(self, rotor_speed: float) -> Any:
+        """The gust spectrum, two-sided in rad/s, with variance ``sigma^2``.
+
+        Parameters
+        ----------
+        rotor_speed : float
+            Omega [rad/s]; sets the first-order bandwidth ``bandwidth_per_rev * Omega``.
+
+        Returns
+        -------
+        rotorrandom.spectra.Spectrum
+            ``FirstOrder`` (eq. 2.1.14, variance ``pi b I = sigma^2``), ``Dryden`` or
+            ``VonKarman`` (MIL-HDBK-1797).
+        """
+        from rotorrandom.spectra import Dryden, FirstOrder, VonKarman
+
+        if self.spectrum == "first-order":
+            b = self.bandwidth_per_rev * rotor_speed
+            return FirstOrder(b, intensity=self.sigma**2 / (math.pi * b), frequency_unit="rad/s")
+        kind = Dryden if self.spectrum == "dryden" else VonKarman
+        return kind(self.sigma, self.scale_length, self.airspeed, component=self.component)
+
+    def loads(self, model: Any) -> Any:
+        """:class:`~rotorrandom.GustLoads` of this gust on a rigid-element ``model``.
+
+        Parameters
+        ----------
+        model : rotorrandom.blade.ElementModel
+            The discretised blade (its rotor speed sets the first-order bandwidth).
+
+        Returns
+        -------
+        rotorrandom.GustLoads
+        """
+        from rotorrandom.loads import GustLoads
+
+        return GustLoads(
+            model,
+            self.build(float(model.rotor_speed)),
+            self.correlation,
+            scale_length=self.spanwise_scale,
+            convection_speed=self.convection_speed,
+        )

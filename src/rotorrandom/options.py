@@ -1,0 +1,147 @@
+"""One vocabulary of string options, and the one check of them.
+
+Every choice set the package offers (a method, a correlation model, a root
+condition, a unit system ...) is one :data:`typing.Literal` here. Library
+functions check an argument with :func:`check_option`, case schemas use the
+``Literal`` as the field type, and the command line builds its
+``click.Choice`` from :func:`choices` of the same ``Literal``, so a set of
+words is written once and every refusal reads the same (style guide item 8,
+after ``xarray/core/types.py``). Result attributes use the same words.
+
+>>> check_option("method", "harmonic", FlappingMethod)
+'harmonic'
+>>> check_option("method", "harmonik", FlappingMethod)
+Traceback (most recent call last):
+...
+rotorrandom.errors.InputError: method = 'harmonik': allowed values are 'constant', \
+'report', 'harmonic', 'simulation' (did you mean 'harmonic'?)
+"""
+
+from __future__ import annotations
+
+import difflib
+from typing import Any, Literal, get_args
+
+from rotorrandom.errors import InputError
+
+__all__ = [
+    "BendingMethod",
+    "Correlation",
+    "Factorization",
+    "FlappingMethod",
+    "FlappingSweepMethod",
+    "ForwardFlightInput",
+    "FrequencyUnit",
+    "GustComponent",
+    "GustSpectrum",
+    "IdentificationMethod",
+    "Noise",
+    "RecordFormat",
+    "Repair",
+    "RootCondition",
+    "SolutionRoute",
+    "TailRule",
+    "TeeterMethod",
+    "TensionMoment",
+    "Units",
+    "check_option",
+    "choices",
+]
+
+# ----------------------------------------------------------------------------- methods
+FlappingMethod = Literal["constant", "report", "harmonic", "simulation"]
+"""Flapping PSD methods: eq. 3.2.3, eq. 3.3.13 / B-3, harmonic transfer, Monte Carlo."""
+FlappingSweepMethod = Literal["harmonic", "constant", "report", "simulation", "variance"]
+"""Sweep-point methods of the flapping model (``variance``: exact periodic Lyapunov)."""
+BendingMethod = Literal["admittance", "real-modes", "real-modes-uncoupled", "complex-modes"]
+"""Flap-bending response methods (Sections 4.2-4.4)."""
+TeeterMethod = Literal["harmonic", "constant", "averaged"]
+"""Teeter-rotor models: exact periodic, periodic left side dropped, all averaged."""
+IdentificationMethod = Literal["harmonic", "constant", "report", "averaged"]
+"""Models of the airload inference (Section 5.1)."""
+SolutionRoute = Literal["periodic-lyapunov", "harmonic-transfer", "quadrature", "monte-carlo"]
+"""How a mean square was obtained; the word every result's ``route`` attribute uses."""
+
+# ----------------------------------------------------------------------------- models
+Correlation = Literal["full", "exponential", "von-karman"]
+"""Spanwise correlation of the gust between blade elements."""
+GustSpectrum = Literal["first-order", "dryden", "von-karman"]
+"""Gust spectrum models (eq. 2.1.14; MIL-HDBK-1797)."""
+GustComponent = Literal["vertical", "longitudinal"]
+"""Gust velocity component of the Dryden and von Karman forms."""
+RootCondition = Literal["cantilever", "hinged"]
+"""Root condition: clamped (hingeless) blade or flap hinge."""
+TensionMoment = Literal["lumped", "report"]
+"""Tension moment of eq. 4.1.6: centrifugal force at the mass point, or T_n as printed."""
+ForwardFlightInput = Literal["gust", "angle_of_attack"]
+"""Input of the blade in forward flight: gust velocity or blade angle of attack."""
+Noise = Literal["white"]
+"""Input noise of the periodic Lyapunov equation."""
+Factorization = Literal["cholesky", "eigen"]
+"""Factorisation of cross-spectral matrices for correlated records."""
+
+# ----------------------------------------------------------------------------- units
+Units = Literal["SI", "nondimensional"]
+"""Unit system of a blade's numbers."""
+FrequencyUnit = Literal["per rev", "rad/s"]
+"""Angular frequency unit of a spectrum: azimuth (per rev) or physical (rad/s)."""
+TailRule = Literal["zero", "power"]
+"""Tail of a tabulated spectrum beyond its last point."""
+
+# ----------------------------------------------------------------------------- records
+Repair = Literal["none", "interpolate-gaps"]
+"""What to do with gaps and NaN runs in a record."""
+RecordFormat = Literal["netcdf", "csv", "uff"]
+"""Record file formats."""
+
+
+def choices(literal: Any) -> tuple[str, ...]:
+    """The words of a ``Literal`` vocabulary, in order (for ``click.Choice`` and docs).
+
+    Parameters
+    ----------
+    literal : typing.Literal
+        One of this module's vocabularies.
+
+    Returns
+    -------
+    tuple of str
+    """
+    return tuple(get_args(literal))
+
+
+def check_option(name: str, value: Any, literal: Any) -> Any:
+    """Return ``value`` if it is one of the words of ``literal``, else raise InputError.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, put first in the message.
+    value : object
+        What was given.
+    literal : typing.Literal
+        The vocabulary.
+
+    Returns
+    -------
+    object
+        ``value`` unchanged.
+
+    Raises
+    ------
+    InputError
+        ``"<name> = <value>: allowed values are ... (did you mean ...?)"``.
+    """
+    allowed = get_args(literal)
+    try:
+        known = value in allowed
+    except TypeError:  # unhashable or incomparable value
+        known = False
+    if known and not isinstance(value, bool):
+        return value
+    words = [str(a) for a in allowed]
+    near = difflib.get_close_matches(str(value), words, n=1) if isinstance(value, str) else []
+    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    raise InputError(
+        f"{name} = {value!r}: allowed values are {', '.join(map(repr, allowed))}{hint}"
+    )
