@@ -22,7 +22,9 @@ import math
 from typing import Any
 
 from rotorrandom.cases.base import CaseModel
+from rotorrandom.loads import GustLoads
 from rotorrandom.options import Correlation, GustComponent, GustSpectrum
+from rotorrandom.spectra import Dryden, FirstOrder, Spectrum, VonKarman
 from rotorrandom.spectra.models import AIRSPEED, BANDWIDTH, GUST_SIGMA, SCALE_LENGTH
 
 __all__ = ["GustCase"]
@@ -48,7 +50,7 @@ class GustCase(CaseModel):
         optional=True, description="convection speed of the frequency-dependent coherence"
     ) = None
 
-    def build(self, rotor_speed: float) -> Any:
+    def build(self, rotor_speed: float) -> Spectrum:
         """The gust spectrum, two-sided in rad/s, with variance ``sigma^2``.
 
         Parameters
@@ -62,15 +64,13 @@ class GustCase(CaseModel):
             ``FirstOrder`` (eq. 2.1.14, variance ``pi b I = sigma^2``), ``Dryden`` or
             ``VonKarman`` (MIL-HDBK-1797).
         """
-        from rotorrandom.spectra import Dryden, FirstOrder, VonKarman
-
         if self.spectrum == "first-order":
             b = self.bandwidth_per_rev * rotor_speed
             return FirstOrder(b, intensity=self.sigma**2 / (math.pi * b), frequency_unit="rad/s")
         kind = Dryden if self.spectrum == "dryden" else VonKarman
         return kind(self.sigma, self.scale_length, self.airspeed, component=self.component)
 
-    def loads(self, model: Any) -> Any:
+    def loads(self, model: Any) -> GustLoads:
         """:class:`~rotorrandom.GustLoads` of this gust on a rigid-element ``model``.
 
         Parameters
@@ -82,8 +82,6 @@ class GustCase(CaseModel):
         -------
         rotorrandom.GustLoads
         """
-        from rotorrandom.loads import GustLoads
-
         return GustLoads(
             model,
             self.build(float(model.rotor_speed)),
