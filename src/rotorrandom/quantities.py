@@ -153,6 +153,11 @@ class Quantity:
     description: str = ""
 
     @property
+    def bounds(self) -> str:
+        """The allowed range alone (``"> 0"``, ``"in [0, 10]"``), for the case-file reference."""
+        return _bounds_text(self.minimum, self.maximum, self.minimum_open, self.maximum_open)
+
+    @property
     def allowed(self) -> str:
         """What is allowed, in words (``"a finite number > 0 [m]"``, ``"an integer >= 2"``)."""
         bounds = _bounds_text(self.minimum, self.maximum, self.minimum_open, self.maximum_open)
@@ -225,7 +230,7 @@ class Quantity:
 
         info = Field(
             description=description or self.description,
-            json_schema_extra={"unit": self.unit, "allowed": self.allowed},
+            json_schema_extra={"unit": self.unit, "bounds": self.bounds},
         )
         kind = Annotated[base, AfterValidator(run), info]
         return Annotated[kind | None, info] if optional else kind
