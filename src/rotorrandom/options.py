@@ -26,6 +26,7 @@ from rotorrandom.errors import InputError
 
 __all__ = [
     "BendingMethod",
+    "CaseKindName",
     "Correlation",
     "Factorization",
     "FlappingMethod",
@@ -88,6 +89,9 @@ FrequencyUnit = Literal["per rev", "rad/s"]
 TailRule = Literal["zero", "power"]
 """Tail of a tabulated spectrum beyond its last point."""
 
+# ----------------------------------------------------------------------------- files
+CaseKindName = Literal["sweep", "blade", "rig"]
+"""Kinds of case file (:mod:`rotorrandom.cases.kinds`)."""
 # ----------------------------------------------------------------------------- records
 Repair = Literal["none", "interpolate-gaps"]
 """What to do with gaps and NaN runs in a record."""

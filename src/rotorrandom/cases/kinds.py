@@ -1,0 +1,135 @@
+"""The kinds of case file, how to tell them apart, and checking one without running it.
+
+A case file is one of:
+
+- a **blade case** (``[blade]``, optional ``[gust]``, ``[bending]``,
+  ``[approximations]``), taken by ``rotorrandom modes``, ``bending`` and
+  ``approximations``;
+- a **rig case** (``[rotor]``, ``[turbulence]``, ``[probes]``, ``[noise]``,
+  ``[instrumentation]``, ``[record]``, every table optional), taken by
+  ``rotorrandom rig`` and ``analyze --case``;
+- a **sweep file** (``[sweep]``, ``[grid]``, ``[fixed]``), taken by
+  ``rotorrandom sweep``.
+
+:func:`check_case` validates a file against its kind's schema and builds the
+domain objects (so a hinged blade without rotor speed fails here too), which
+is what ``rotorrandom check CASE`` runs.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel
+
+from rotorrandom.cases.base import read_toml, resolve_case, validate
+from rotorrandom.errors import CaseError
+from rotorrandom.options import CaseKindName, check_option
+
+__all__ = ["CASE_KINDS", "CaseKind", "CheckedCase", "check_case", "detect_kind"]
+
+
+@dataclass(frozen=True)
+class CaseKind:
+    """A kind of case file: its schema, the tables that mark it, the commands that take it."""
+
+    name: str
+    schema: str  # "module:Class"
+    marks: tuple[str, ...]
+    commands: tuple[str, ...]
+    packaged: tuple[str, ...]
+
+    def model(self) -> type[BaseModel]:
+        """The whole-file schema class (a :class:`~rotorrandom.cases.base.CaseFile`)."""
+        module, name = self.schema.split(":")
+        return getattr(importlib.import_module(module), name)
+
+
+#: Every kind of case file, in the order :func:`detect_kind` tries them.
+CASE_KINDS: dict[str, CaseKind] = {
+    "sweep": CaseKind(
+        "sweep",
+        "rotorrandom.cases.sweep:SweepFile",
+        ("sweep", "grid"),
+        ("sweep",),
+        ("sweep-flapping",),
+    ),
+    "blade": CaseKind(
+        "blade",
+        "rotorrandom.cases.bending:BladeCaseFile",
+        ("blade",),
+        ("modes", "bending", "approximations"),
+        ("articulated", "hingeless"),
+    ),
+    "rig": CaseKind(
+        "rig",
+        "rotorrandom.cases.rig:RigCase",
+        ("rotor", "turbulence", "probes", "noise", "instrumentation", "record"),
+        ("rig", "analyze --case"),
+        ("rig",),
+    ),
+}
+
+
+def detect_kind(data: dict[str, Any], source: str = "case") -> CaseKind:
+    """The kind of a parsed case file, from the tables it has.
+
+    Parameters
+    ----------
+    data : dict
+        Parsed TOML.
+    source : str
+        File name for the message.
+
+    Returns
+    -------
+    CaseKind
+    """
+    for kind in CASE_KINDS.values():
+        if any(mark in data for mark in kind.marks):
+            return kind
+    tables = ", ".join(f"[{t}]" for t in data) or "no tables"
+    raise CaseError(
+        f"{source}: cannot tell which kind of case this is (it has {tables}); a blade case "
+        "has [blade], a rig case [rotor] (or another rig table), a sweep file [sweep]"
+    )
+
+
+@dataclass(frozen=True)
+class CheckedCase:
+    """A validated case: its kind, path, schema instance and built domain objects."""
+
+    kind: CaseKind
+    path: Path
+    case: BaseModel
+    built: Any
+
+
+def check_case(case: str | os.PathLike[str], kind: str | None = None) -> CheckedCase:
+    """Validate a case file (or a packaged case by name) and build it, without running it.
+
+    Parameters
+    ----------
+    case : path-like or str
+        The TOML file, or a packaged case name (``articulated``, ``rig`` ...).
+    kind : {"sweep", "blade", "rig"}, optional
+        The kind; default: told from the tables.
+
+    Returns
+    -------
+    CheckedCase
+    """
+    path = resolve_case(case)
+    data = read_toml(path)
+    if kind is None:
+        found = detect_kind(data, str(path))
+    else:
+        found = CASE_KINDS[check_option("kind", kind, CaseKindName)]
+    model = validate(found.model(), data, source=str(path))
+    build = getattr(model, "build", None)
+    built = build(base=path.parent) if callable(build) else None
+    return CheckedCase(found, path, model, built)
