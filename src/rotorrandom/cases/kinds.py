@@ -24,13 +24,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import tomli_w
 from pydantic import BaseModel
 
 from rotorrandom.cases.base import read_toml, resolve_case, validate
 from rotorrandom.errors import CaseError
 from rotorrandom.options import CaseKindName, check_option
 
-__all__ = ["CASE_KINDS", "CaseKind", "CheckedCase", "check_case", "detect_kind"]
+__all__ = ["CASE_KINDS", "CaseKind", "CheckedCase", "check_case", "detect_kind", "resolved_toml"]
 
 
 @dataclass(frozen=True)
@@ -133,3 +134,37 @@ def check_case(case: str | os.PathLike[str], kind: str | None = None) -> Checked
     build = getattr(model, "build", None)
     built = build(base=path.parent) if callable(build) else None
     return CheckedCase(found, path, model, built)
+
+
+def resolved_toml(case: BaseModel) -> str:
+    """A validated case as TOML text, defaults filled in; absent keys as comments.
+
+    Reading the text back gives the same case (``tests/test_cases.py`` checks it).
+
+    Parameters
+    ----------
+    case : CaseFile or CaseModel
+        A validated case.
+
+    Returns
+    -------
+    str
+    """
+    data = case.model_dump(mode="json")
+    lines = []
+    top = {k: v for k, v in data.items() if not isinstance(v, dict)}
+    if top:
+        lines.append(tomli_w.dumps(_present(top)))
+    for table, values in data.items():
+        if not isinstance(values, dict):
+            continue
+        body = tomli_w.dumps({table: _present(values)}, multiline_strings=False).rstrip()
+        absent = [k for k, v in values.items() if v is None]
+        lines.append(body if body else f"[{table}]")
+        lines += [f"# {k} = (absent)" for k in absent]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _present(values: dict[str, Any]) -> dict[str, Any]:
+    return {k: v for k, v in values.items() if v is not None}

@@ -9,40 +9,26 @@ from rotorrandom.options import CaseKindName, choices
 __all__ = ["command"]
 
 
-def _value(value: object) -> str:
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, str):
-        return f'"{value}"'
-    if value is None:
-        return "(absent)"
-    return str(value)
-
-
 @click.command("check")
 @click.argument("case")
 @click.option("--kind", type=click.Choice(choices(CaseKindName)), default=None,
               help="Kind of case [default: told from its tables].")
 def command(case: str, kind: str | None) -> None:
-    """Validate CASE (a TOML file or a packaged case name) and print every value it sets.
+    """Validate CASE (a TOML file or a packaged case name) and print what it would run.
 
     Every table and key is checked against its schema (docs/case-files.md) and the
-    domain objects are built, so what passes here runs; defaults are shown filled in.
-    Nothing is computed or written. Exit status 1 on any problem.
+    domain objects are built, so what passes here runs. The case is printed back as
+    TOML with every default filled in (keys left absent are shown as comments), a
+    complete case file in itself. Nothing is computed or written. Exit status 1 on
+    any problem.
     """
-    from rotorrandom.cases.kinds import check_case
+    from rotorrandom.cases.kinds import check_case, resolved_toml
     from rotorrandom.commands._common import user_errors
 
     with user_errors():
         checked = check_case(case, kind)
-    click.echo(f"{checked.path}: a valid {checked.kind.name} case")
-    for table, values in checked.case.model_dump().items():
-        if isinstance(values, dict):
-            click.echo(f"[{table}]")
-            for key, value in values.items():
-                click.echo(f"  {key} = {_value(value)}")
-        else:
-            click.echo(f"{table} = {_value(values)}")
+    click.echo(f"# {checked.path}: a valid {checked.kind.name} case; every value it runs with:")
+    click.echo(resolved_toml(checked.case))
     points = getattr(checked.built, "points", None)
     if points is not None:
         click.echo(f"{len(points)} sweep points")
