@@ -19,7 +19,9 @@ from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 
-__all__ = ["field_rows", "model_reference"]
+from rotorrandom.cases.kinds import CASE_KINDS
+
+__all__ = ["case_reference", "field_rows", "model_reference", "type_name"]
 
 _SCALARS = {float: "number", int: "integer", str: "string", bool: "boolean"}
 _BOUNDS = (
@@ -187,3 +189,37 @@ def _table(rows: list[dict[str, str]]) -> list[str]:
         cells = [f"`{r['key']}`", r["type"], r["default"], r["allowed"], r["unit"]]
         out.append("| " + " | ".join([*cells, r["description"]]) + " |")
     return [*out, ""]
+
+
+_HEADER = """# Case files
+
+Generated from the schemas in `src/rotorrandom/cases/` by
+`python -m rotorrandom.cases.reference > docs/case-files.md`; a test fails when this page
+is out of date. Every table is strict: an unknown or misspelt table or key is an error
+naming the nearest valid one, and values are not coerced (a bool is not a number, a
+string is not a number, a float is not an integer; an integer is a number).
+`rotorrandom check CASE.toml` validates a file and prints it back with every default
+filled in, without running it. Units are UDUNITS strings (`1`: dimensionless).
+"""
+
+
+def case_reference() -> str:
+    """The whole case-file reference page (Markdown), every kind of case file.
+
+    Returns
+    -------
+    str
+    """
+    parts = [_HEADER]
+    for kind in CASE_KINDS.values():
+        model = kind.model()
+        doc = (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        uses = ", ".join(f"`rotorrandom {c}`" for c in kind.commands)
+        packaged = ", ".join(f"`{p}`" for p in kind.packaged)
+        intro = f"{doc}\n\nTaken by {uses}. Packaged: {packaged}."
+        parts.append(model_reference(f"{kind.name.capitalize()} case", model, intro))
+    return "\n".join(parts).rstrip() + "\n"
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print(case_reference(), end="")
