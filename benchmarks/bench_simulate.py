@@ -29,6 +29,7 @@ import numpy as np
 import scipy.integrate
 
 from rotorrandom.flapping import FlappingEquation
+from rotorrandom.periodic import covariance
 from rotorrandom.simulation import gaussian_record, simulate
 from rotorrandom.spectra import FirstOrder
 
@@ -69,7 +70,7 @@ def main() -> None:
     ds = simulate(system, [spectrum], revolutions=revolutions, realizations=realizations,
                   steps_per_rev=steps, rng=1)
     ours, cpu = time.perf_counter() - start, time.process_time() - cpu
-    exact = float(system.series([spectrum.shaping_filter()]).covariance()["mean_output_variance"]
+    exact = float(covariance(system.series([spectrum.shaping_filter()]))["mean_output_variance"]
                   .values.ravel()[0])
     print(f"simulate: {realizations} realisations x {revolutions} revs x {steps} steps/rev: "
           f"{ours:.2f} s wall, {cpu:.2f} s CPU "

@@ -13,6 +13,7 @@ from rotorrandom.experiment.analysis import analyze_records
 from rotorrandom.experiment.formats import read_records
 from rotorrandom.experiment.identification import goodness_of_fit, response_matrix
 from rotorrandom.experiment.rig import RigCase, TeeterRotor, rig_truth, run_rig
+from rotorrandom.periodic import covariance
 from rotorrandom.spectra import FirstOrder
 
 
@@ -280,7 +281,7 @@ def test_rig_response_variance_over_azimuth_equals_periodic_lyapunov():
     y = _teeter_response(rotor, u, revs, 0.0, 8).reshape(revs, per_rev, 2)
     sampled = y.var(axis=0, ddof=1)
     system = rotor.to_periodic_system().series([s.shaping_filter() for s in inputs])
-    exact = system.covariance(azimuth=2 * np.pi * np.arange(per_rev) / per_rev)
+    exact = covariance(system, azimuth=2 * np.pi * np.arange(per_rev) / per_rev)
     exact = exact["output_variance"].values  # (azimuth, output)
     # the rig's synthesis drops the zero-frequency bin (zero-mean record): that removes
     # S(0) d_omega of the input variance, d_omega = 1/revs, negligible here.

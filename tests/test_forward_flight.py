@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import get_args
+
 import numpy as np
 import pytest
 
@@ -9,6 +11,8 @@ from rotorrandom import Blade, simulate
 from rotorrandom.blade import forward_flight_rms, forward_flight_system
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.loads import GustLoads
+from rotorrandom.options import SolutionRoute
+from rotorrandom.periodic import harmonic_psd
 from rotorrandom.response import bending_rms
 from rotorrandom.spectra import Dryden, FirstOrder
 
@@ -47,6 +51,9 @@ def test_zero_advance_ratio_equals_hover_lyapunov():
         forward.rms_deflection_by_azimuth, np.broadcast_to(forward.rms_deflection, (64, 8)),
         rtol=1e-8,
     )
+    # the route is named with the one vocabulary (options.SolutionRoute)
+    assert forward.attrs["method"] == "periodic-lyapunov"
+    assert forward.attrs["method"] in get_args(SolutionRoute)
 
 
 def test_zero_advance_ratio_damping_is_the_hover_damping():
@@ -178,7 +185,7 @@ def test_forward_flight_rms_equals_integral_of_harmonic_psd():
     exact = forward_flight_rms(model, gust, mu)
     system = forward_flight_system(model, mu)
     omega = np.linspace(-40.0, 40.0, 8001)  # per rev
-    psd = system.harmonic_psd(gust.to_azimuth(OMEGA), omega)
+    psd = harmonic_psd(system, gust.to_azimuth(OMEGA), omega)
     diagonal = np.real(np.diagonal(psd.values, axis1=1, axis2=2))
     integral = np.trapezoid(diagonal, omega, axis=0)[[4, 5]]  # tip deflection, root moment
     want = np.array([exact.rms_deflection[4], exact.rms_moment[0]]) ** 2
@@ -187,9 +194,11 @@ def test_forward_flight_rms_equals_integral_of_harmonic_psd():
 
 
 # ---------------------------------------------------------------------- 4. bad input
-@pytest.mark.parametrize("value", [-0.1, np.nan, np.inf, "fast", True])
+@pytest.mark.parametrize("value", [-0.1, np.nan, np.inf, "fast", True, 10.5])
 def test_bad_advance_ratio_names_the_argument(value):
-    with pytest.raises(InputError, match="advance_ratio"):
+    # the one hard limit of the package (flapping.equation.ADVANCE_RATIO) and its message
+    allowed = r"^advance_ratio = .*: allowed is a finite number in \[0, 10\]"
+    with pytest.raises(InputError, match=allowed):
         forward_flight_system(cantilever(4), value)
 
 

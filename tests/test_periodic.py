@@ -12,7 +12,12 @@ and the Mathieu equation for the Floquet multipliers.
 
 from __future__ import annotations
 
+import ast
+import gc
 import math
+import subprocess
+import sys
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,12 +30,19 @@ import scipy.special
 from rotorrandom.errors import ConvergenceError, InputError, UnstableSystemError
 from rotorrandom.periodic import (
     PeriodicSystem,
+    cache,
     characteristic_exponents,
+    covariance,
+    discretize,
     floquet_multipliers,
+    harmonic_psd,
+    harmonic_transfer,
     hill_exponents,
     is_stable,
+    monodromy,
+    require_stable,
 )
-from rotorrandom.periodic.discretize import psd_square_root
+from rotorrandom.periodic.discretization import psd_square_root
 
 BANDWIDTH = 0.5
 
@@ -174,7 +186,7 @@ def constant_oscillator():
 def test_constant_harmonic_psd_is_closed_form():
     system = constant_oscillator()
     omega = np.linspace(-6, 6, 241)
-    psd = system.harmonic_psd(input_psd, omega)
+    psd = harmonic_psd(system, input_psd, omega)
     h = 1.0 / (2 - omega**2 + 0.3j * omega)  # eq. 3.2.2 form
     expected_x = np.abs(h) ** 2 * input_psd(omega)  # eq. 2.2.5
     expected_v = omega**2 * expected_x
@@ -201,7 +213,7 @@ def test_constant_mimo_input_uses_report_csd_convention():
         s[:, 1, 0] = np.conj(s[:, 0, 1])
         return s
 
-    psd = system.harmonic_psd(csd, omega).values
+    psd = harmonic_psd(system, csd, omega).values
     A = np.array([[-1.0, 0.2], [0.0, -2.0]])
     H = np.linalg.inv(1j * omega[:, None, None] * np.eye(2) - A)
     expected = np.conj(H) @ csd(omega) @ np.swapaxes(H, 1, 2)
@@ -212,7 +224,7 @@ def test_constant_covariance_is_continuous_lyapunov():
     system = constant_oscillator().series([first_order_filter(0.7)])
     A, B, _, _ = system.matrices([0.0])
     expected = scipy.linalg.solve_continuous_lyapunov(A[0], -B[0] @ B[0].T)
-    cov = system.covariance(steps=8)
+    cov = covariance(system, steps=8)
     # constant case: step maps are Van Loan exponentials (exact); rounding only
     np.testing.assert_allclose(
         cov.state_covariance.values, np.broadcast_to(expected, (8, 3, 3)), rtol=1e-11, atol=1e-13
@@ -224,7 +236,7 @@ def test_constant_discretize_is_expm_and_van_loan_integral():
     system = constant_oscillator().series([first_order_filter(0.7)])
     A, B, _, _ = system.matrices([0.0])
     A, G = A[0], B[0] @ B[0].T
-    disc = system.discretize(16)
+    disc = discretize(system, 16)
     h = 2 * np.pi / 16
     expected = np.broadcast_to(scipy.linalg.expm(A * h), (16, 3, 3))
     np.testing.assert_allclose(disc.transition, expected, rtol=1e-12, atol=1e-14)
@@ -260,7 +272,7 @@ def mathieu(a_param, q_param):
 def test_mathieu_transition_curves_have_multipliers_plus_minus_one(order, q, kind):
     char = scipy.special.mathieu_a if kind == "a" else scipy.special.mathieu_b
     system = mathieu(char(order, q), q)
-    mono = system.monodromy()
+    mono = monodromy(system)
     # period pi in z (even order) -> multiplier +1; period 2 pi in z (odd) -> -1.
     sign = 1.0 if order % 2 == 0 else -1.0
     # trace = 2 sign on the curve; det = 1 (trace A = 0, Liouville). scipy's
@@ -286,7 +298,7 @@ def test_mathieu_inside_instability_tongue_has_multiplier_outside_unit_circle():
 
 def test_monodromy_matches_solve_ivp(flapping):
     reference = ivp_monodromy(flapping)  # DOP853, rtol 1e-13
-    np.testing.assert_allclose(flapping.monodromy(), reference, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(monodromy(flapping), reference, rtol=0, atol=1e-12)
     assert is_stable(flapping)
 
 
@@ -327,7 +339,7 @@ def test_harmonic_transfer_matches_time_domain_steady_state(flapping):
     z = run(z0.astype(complex), t_eval=t).y  # (n, 64) periodic part of x e^{-i nu t}
     y = z[0]  # output x
     harmonics = np.fft.fft(y) / 64  # coefficient of e^{i k t}
-    g = flapping.harmonic_transfer([nu], 20)[0, :, 0, 0]
+    g = harmonic_transfer(flapping, [nu], 20)[0, :, 0, 0]
     for k in range(-3, 4):
         # solve_ivp rtol 1e-12; harmonic balance at N=20 converged to rounding
         assert g[20 + k] == pytest.approx(harmonics[k % 64], abs=1e-11)  # measured 7e-14
@@ -343,7 +355,7 @@ def test_harmonic_transfer_matches_time_domain_steady_state(flapping):
 def test_harmonic_psd_integral_equals_lyapunov_mean_variance(coefficients):
     flapping = oscillator(*coefficients)
     driven = flapping.series([first_order_filter(BANDWIDTH)])
-    psd = flapping.harmonic_psd(input_psd, np.linspace(-30, 30, 601))
+    psd = harmonic_psd(flapping, input_psd, np.linspace(-30, 30, 601))
     N = psd.attrs["harmonics"]
     assert psd.attrs["harmonic_change"] < 1e-8
     # time-averaged PSD of a real system under a stationary input is even
@@ -352,7 +364,7 @@ def test_harmonic_psd_integral_equals_lyapunov_mean_variance(coefficients):
     def integrand(theta):
         w = math.tan(theta)
         return (
-            float(flapping.harmonic_psd(input_psd, [w], harmonics=N).values[0])
+            float(harmonic_psd(flapping, input_psd, [w], harmonics=N).values[0])
             / math.cos(theta) ** 2
         )
 
@@ -362,7 +374,7 @@ def test_harmonic_psd_integral_equals_lyapunov_mean_variance(coefficients):
         integrand, 0, math.pi / 2, epsabs=1e-13, epsrel=1e-12, limit=200, points=peaks
     )
     variance_psd = 2 * half
-    variance_lyap = float(driven.covariance(steps=128).mean_output_variance[0])
+    variance_lyap = float(covariance(driven, steps=128).mean_output_variance[0])
     assert 2 * quad_error < 1e-7 * variance_lyap  # quadrature error bound from quad
     # truncation converged to rtol 1e-8 (harmonic_psd default); measured 6e-15
     assert variance_psd == pytest.approx(variance_lyap, rel=1e-8)
@@ -370,22 +382,22 @@ def test_harmonic_psd_integral_equals_lyapunov_mean_variance(coefficients):
 
 def test_automatic_truncation_records_n_and_raises_past_cap(flapping):
     omega = np.linspace(0, 3, 31)
-    auto = flapping.harmonic_psd(input_psd, omega, rtol=1e-10)
+    auto = harmonic_psd(flapping, input_psd, omega, rtol=1e-10)
     N = auto.attrs["harmonics"]
-    fixed = flapping.harmonic_psd(input_psd, omega, harmonics=N + 8)
+    fixed = harmonic_psd(flapping, input_psd, omega, harmonics=N + 8)
     # doubling until the change is < rtol: the accepted result is within rtol of a finer one
     assert np.max(np.abs(auto.values - fixed.values)) < 1e-10 * np.max(fixed.values)
     with pytest.raises(ConvergenceError, match="max_harmonics=2"):
-        flapping.harmonic_psd(input_psd, omega, rtol=1e-12, max_harmonics=2)
+        harmonic_psd(flapping, input_psd, omega, rtol=1e-12, max_harmonics=2)
 
 
 def test_mimo_output_psd_diagonal_equals_single_output_psd():
     both = oscillator(0.5, 0.4, 1.0, 0.4, 0.5, 1.0, outputs=((1, 0), (0, 1)))
     rate = oscillator(0.5, 0.4, 1.0, 0.4, 0.5, 1.0, outputs=((0, 1),))
     omega = np.linspace(-4, 4, 81)
-    psd = both.harmonic_psd(input_psd, omega, harmonics=16)
+    psd = harmonic_psd(both, input_psd, omega, harmonics=16)
     assert psd.dims == ("omega", "output", "output2")
-    single = rate.harmonic_psd(input_psd, omega, harmonics=16)
+    single = harmonic_psd(rate, input_psd, omega, harmonics=16)
     # rounding; the rate PSD vanishes at w = 0 (w^2 S_x), hence the absolute floor
     np.testing.assert_allclose(
         psd.values[:, 1, 1].real, single.values, rtol=1e-12, atol=1e-14 * single.values.max()
@@ -398,17 +410,17 @@ def test_mimo_output_psd_diagonal_equals_single_output_psd():
 
 def test_periodic_covariance_matches_direct_lyapunov_integration(driven, lyapunov_ivp):
     grid, reference = lyapunov_ivp
-    cov = driven.covariance(azimuth=grid + 0.0, steps=64)
+    cov = covariance(driven, azimuth=grid + 0.0, steps=64)
     # solve_ivp rtol 1e-12 and the Magnus maps (~1e-14): measured 1.2e-12 relative
     np.testing.assert_allclose(cov.state_covariance.values, reference, rtol=1e-10, atol=1e-12)
-    off_grid = driven.covariance(azimuth=[grid[3] + 2 * np.pi], steps=48)
+    off_grid = covariance(driven, azimuth=[grid[3] + 2 * np.pi], steps=48)
     np.testing.assert_allclose(off_grid.state_covariance.values[0], reference[3], rtol=1e-10)
 
 
 def test_discretize_composes_to_monodromy_and_reproduces_covariance(driven, lyapunov_ivp):
-    disc = driven.discretize(16)
+    disc = discretize(driven, 16)
     product = np.linalg.multi_dot(list(disc.transition[::-1]))
-    np.testing.assert_allclose(product, driven.monodromy(), atol=1e-12)
+    np.testing.assert_allclose(product, monodromy(driven), atol=1e-12)
     _grid, reference = lyapunov_ivp
     # the recursion P_{k+1} = Phi_k P_k Phi_k^T + Q_k from the independent P(0)
     P = reference[0]
@@ -438,10 +450,10 @@ def test_unstable_system_raises_with_multiplier():
     largest = floquet_multipliers(unstable)[0]
     assert abs(largest) > 1
     with pytest.raises(UnstableSystemError, match="Floquet multiplier") as info:
-        unstable.harmonic_psd(input_psd, [0.0, 1.0])
+        harmonic_psd(unstable, input_psd, [0.0, 1.0])
     assert info.value.multiplier == pytest.approx(largest)
     with pytest.raises(UnstableSystemError):
-        unstable.series([first_order_filter(1.0)]).covariance()
+        covariance(unstable.series([first_order_filter(1.0)]))
 
 
 def test_bad_coefficients_raise_input_error_naming_argument():
@@ -466,33 +478,33 @@ def test_bad_arguments_raise_input_error(flapping, driven):
     mixed = [spectra.FirstOrder(1.0), spectra.FirstOrder(1.0, frequency_unit="rad/s")]
     with pytest.raises(InputError, match=r"^filters: .*different time units"):
         two_inputs.series(mixed)
-    with pytest.raises(InputError, match=r"^noise: 'pink'"):
-        driven.covariance(noise="pink")
-    with pytest.raises(InputError, match=r"^steps: must be a positive integer"):
-        driven.covariance(steps=0)
+    with pytest.raises(InputError, match=r"^noise = 'pink': allowed values are 'white'"):
+        covariance(driven, noise="pink")
+    with pytest.raises(InputError, match=r"^steps = 0: allowed is an integer >= 1"):
+        covariance(driven, steps=0)
     with pytest.raises(InputError, match=r"^omega: "):
-        flapping.harmonic_psd(input_psd, [[0.0, np.nan]])
+        harmonic_psd(flapping, input_psd, [[0.0, np.nan]])
     with pytest.raises(InputError, match=r"^input_psd: returned shape"):
-        flapping.harmonic_psd(lambda w: np.ones((len(w), 2)), [0.0, 1.0], harmonics=2)
+        harmonic_psd(flapping, lambda w: np.ones((len(w), 2)), [0.0, 1.0], harmonics=2)
     two_inputs = PeriodicSystem.constant(-np.eye(2), np.eye(2), np.eye(2))
     skew = lambda w: np.broadcast_to(np.array([[1.0, 0.5], [0.2, 1.0]]), (w.size, 2, 2))  # noqa: E731
     with pytest.raises(InputError, match=r"^input_psd: cross-spectral matrices are not Hermitian"):
-        two_inputs.harmonic_psd(skew, [0.0])
+        harmonic_psd(two_inputs, skew, [0.0])
     feedthrough = PeriodicSystem.constant([[-1.0]], [[1.0]], [[1.0]], [[0.5]])
     with pytest.raises(InputError, match=r"^d: "):
-        feedthrough.covariance()
+        covariance(feedthrough)
     with pytest.raises(InputError, match=r"^system: expected a PeriodicSystem"):
         floquet_multipliers(np.eye(2))
     # integer arguments: non-numbers and fractions name the argument and the value
-    with pytest.raises(InputError, match=r"^harmonics: must be a non-negative integer; got 'a'"):
-        flapping.harmonic_psd(input_psd, [0.0], harmonics="a")
-    with pytest.raises(InputError, match=r"^substeps: must be a positive integer; got 'a'"):
-        flapping.monodromy(substeps="a")
-    with pytest.raises(InputError, match=r"^harmonics: must be a non-negative integer; got -1"):
+    with pytest.raises(InputError, match=r"^harmonics = 'a': allowed is an integer >= 0"):
+        harmonic_psd(flapping, input_psd, [0.0], harmonics="a")
+    with pytest.raises(InputError, match=r"^substeps = 'a': allowed is an integer >= 1"):
+        monodromy(flapping, substeps="a")
+    with pytest.raises(InputError, match=r"^harmonics = -1: allowed is an integer >= 0"):
         hill_exponents(flapping, -1)
-    with pytest.raises(InputError, match=r"^steps_per_rev: must be a positive integer; got 2.5"):
-        driven.discretize(2.5)
-    with pytest.raises(InputError, match=r"^harmonics: must be a non-negative integer; got None"):
+    with pytest.raises(InputError, match=r"^steps_per_rev = 2.5: allowed is an integer >= 1"):
+        discretize(driven, 2.5)
+    with pytest.raises(InputError, match=r"^harmonics = None: allowed is an integer >= 0"):
         PeriodicSystem.from_samples(lambda t: flapping.matrices(t)[:3], harmonics=None)
 
 
@@ -505,14 +517,14 @@ def test_spectrum_objects_are_accepted_for_series_and_psd(flapping, driven):
     omega = np.linspace(-3, 3, 61)
     # the same first-order spectrum, given as a Spectrum object and as a plain callable
     np.testing.assert_allclose(
-        flapping.harmonic_psd(spectrum, omega, harmonics=16).values,
-        flapping.harmonic_psd(input_psd, omega, harmonics=16).values,
+        harmonic_psd(flapping, spectrum, omega, harmonics=16).values,
+        harmonic_psd(flapping, input_psd, omega, harmonics=16).values,
         rtol=1e-12,
     )
-    from_spectrum = flapping.series(spectrum).covariance(steps=32)
+    from_spectrum = covariance(flapping.series(spectrum), steps=32)
     np.testing.assert_allclose(
         from_spectrum.mean_output_variance.values,
-        driven.covariance(steps=32).mean_output_variance.values,
+        covariance(driven, steps=32).mean_output_variance.values,
         rtol=1e-12,
     )
 
@@ -521,10 +533,10 @@ def test_direct_solve_route_equals_eigen_route(flapping, monkeypatch):
     import rotorrandom.periodic.harmonic as harmonic
 
     omega = np.linspace(-4, 4, 101)
-    fast = flapping.harmonic_psd(input_psd, omega, harmonics=12).values
+    fast = harmonic_psd(flapping, input_psd, omega, harmonics=12).values
     fresh = oscillator(0.5, 0.4, 1.0, 0.4, 0.5, 1.0)  # no cached decomposition
     monkeypatch.setattr(harmonic, "_EIG_COND_LIMIT", -1.0)
-    direct = fresh.harmonic_psd(input_psd, omega, harmonics=12).values
+    direct = harmonic_psd(fresh, input_psd, omega, harmonics=12).values
     # eigen route rounding ~ cond(V) eps (cond ~ 1e2 here)
     np.testing.assert_allclose(fast, direct, rtol=1e-12, atol=1e-14 * direct.max())
 
@@ -533,14 +545,14 @@ def test_constant_system_transfer_and_feedthrough():
     A = np.array([[0.0, 1.0], [-2.0, -0.3]])
     system = PeriodicSystem.constant(A, [[0.0], [1.0]], [[1.0, 0.5]], [[0.2]])
     nu = np.array([-1.5, 0.0, 0.7])
-    g = system.harmonic_transfer(nu, 3)
+    g = harmonic_transfer(system, nu, 3)
     h = (np.array([[1.0, 0.5]]) @ np.linalg.solve(
         1j * nu[:, None, None] * np.eye(2) - A, np.array([[0.0], [1.0]])
     ))[:, 0, 0] + 0.2  # fmt: skip
     np.testing.assert_allclose(g[:, 3, 0, 0], h, rtol=1e-13)
     # a constant system has no side bands
     assert np.abs(np.delete(g, 3, axis=1)).max() == 0.0
-    psd = system.harmonic_psd(input_psd, nu)
+    psd = harmonic_psd(system, input_psd, nu)
     np.testing.assert_allclose(psd.values, np.abs(h) ** 2 * input_psd(nu), rtol=1e-12)
 
 
@@ -549,7 +561,7 @@ def test_objects_with_to_periodic_system_are_accepted(flapping):
         def to_periodic_system(self):
             return flapping
 
-    np.testing.assert_array_equal(floquet_multipliers(Equation()), flapping.floquet_multipliers())
+    np.testing.assert_array_equal(floquet_multipliers(Equation()), floquet_multipliers(flapping))
     assert is_stable(Equation())
     np.testing.assert_allclose(
         hill_exponents(Equation(), 16), hill_exponents(flapping, 16), atol=1e-14
@@ -561,11 +573,11 @@ def test_coarse_start_is_refined_to_accuracy():
     q = 5.0
     system = mathieu(scipy.special.mathieu_a(4, q), q)
     # 128 sub-steps per revolution to start (2 per interval): refinement must double
-    assert np.trace(system.monodromy(substeps=128)) == pytest.approx(2.0, abs=1e-12)
+    assert np.trace(monodromy(system, substeps=128)) == pytest.approx(2.0, abs=1e-12)
 
 
 def test_covariance_reports_integration_estimate(driven):
-    cov = driven.covariance(steps=32)
+    cov = covariance(driven, steps=32)
     assert cov.attrs["integration_error_estimate"] <= 1e-9
     assert cov.attrs["steps"] == 32
 
@@ -577,7 +589,7 @@ def test_marginal_undamped_system_is_not_stable():
     system = mathieu(between, q)
     assert not is_stable(system)
     with pytest.raises(UnstableSystemError, match="modulus 1"):
-        system.harmonic_psd(input_psd, [0.5], harmonics=4)
+        harmonic_psd(system, input_psd, [0.5], harmonics=4)
 
 
 def test_zero_outer_harmonics_are_dropped_and_padding_is_consistent(flapping):
@@ -627,12 +639,12 @@ def test_mimo_white_noise_psd_integrates_to_periodic_covariance(seed):
         half = 0.5 * np.diff(edges)[:, None]
         theta = ((edges[:-1, None] + edges[1:, None]) / 2 + half * x).ravel()
         weights = (half * wts).ravel() / np.cos(theta) ** 2
-        psd = system.harmonic_psd(white, np.tan(theta), harmonics=24).values
+        psd = harmonic_psd(system, white, np.tan(theta), harmonics=24).values
         return np.einsum("t,tpq->pq", weights, psd)
 
     coarse, fine = integral(80), integral(160)
     quadrature_error = np.abs(fine - coarse).max()
-    cov = system.covariance(steps=128)
+    cov = covariance(system, steps=128)
     _, _, c_grid, _ = system.matrices(cov.azimuth.values)
     expected = np.mean(c_grid @ cov.state_covariance.values @ np.swapaxes(c_grid, 1, 2), axis=0)
     scale = np.abs(expected).max()
@@ -649,9 +661,82 @@ def test_harmonic_transfer_eigen_route_equals_lu_route(flapping, monkeypatch):
     import rotorrandom.periodic.harmonic as harmonic
 
     nu = np.linspace(-2.5, 2.5, 41)
-    fast = flapping.harmonic_transfer(nu, 10)
+    fast = harmonic_transfer(flapping, nu, 10)
     fresh = oscillator(0.5, 0.4, 1.0, 0.4, 0.5, 1.0)
     monkeypatch.setattr(harmonic, "_EIG_COND_LIMIT", -1.0)
-    direct = fresh.harmonic_transfer(nu, 10)
+    direct = harmonic_transfer(fresh, nu, 10)
     # eigen route rounding ~ cond(V) eps, cond ~ 1e2 here
     np.testing.assert_allclose(fast, direct, rtol=0, atol=1e-13 * np.abs(direct).max())
+
+
+# ------------------------------------------------------------------ structure: value and solvers
+
+_SOLVERS = (
+    "rotorrandom.periodic.floquet",
+    "rotorrandom.periodic.harmonic",
+    "rotorrandom.periodic.lyapunov",
+    "rotorrandom.periodic.discretization",
+    "rotorrandom.periodic.propagation",
+    "rotorrandom.periodic.cache",
+)
+
+
+def test_system_module_imports_no_solver():
+    """The value does not import its solvers (no system <-> solver import circle)."""
+    code = (
+        "import sys, rotorrandom.periodic.system\n"
+        "print(sorted(m for m in sys.modules if m.startswith('rotorrandom.periodic.')))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded = ast.literal_eval(out.stdout.strip())
+    assert loaded == ["rotorrandom.periodic.system"]
+    assert not set(loaded) & set(_SOLVERS)
+
+
+def test_system_has_no_solver_methods_and_no_private_cache(flapping):
+    removed = (
+        "monodromy", "floquet_multipliers", "characteristic_exponents", "is_stable",
+        "require_stable", "harmonic_transfer", "harmonic_psd", "covariance", "discretize",
+        "_cache",
+    )  # fmt: skip
+    for name in removed:
+        assert not hasattr(flapping, name), name
+        assert not hasattr(PeriodicSystem, name), name
+    # the module functions take the system instead
+    with pytest.raises(UnstableSystemError, match="Floquet multiplier"):
+        require_stable(oscillator(-0.1, 0.0, 1.0, 0.4, 1.0, 0.0))
+    assert require_stable(flapping) is None
+
+
+def test_second_monodromy_is_taken_from_the_cache():
+    system = oscillator(0.5, 0.4, 1.0, 0.4, 0.5, 1.0)  # a fresh system: empty cache
+    assert cache.cache_info(system) == (0, 0, ())
+    first = monodromy(system)
+    after_first = cache.cache_info(system)
+    assert (after_first.hits, after_first.misses) == (0, 1)
+    assert after_first.keys[0][0] == "monodromy"
+    # no new integration: the same read-only array, one hit, no new miss
+    second = monodromy(system)
+    assert second is first
+    assert not second.flags.writeable
+    assert cache.cache_info(system) == (1, 1, after_first.keys)
+    # the multipliers reuse it; another sub-step count is another entry
+    floquet_multipliers(system)
+    assert cache.cache_info(system).misses == 1
+    monodromy(system, substeps=4096)
+    assert cache.cache_info(system).misses == 2
+    # step maps are shared between covariance and discretize
+    driven = system.series([first_order_filter(BANDWIDTH)])
+    covariance(driven, steps=16)
+    misses = cache.cache_info(driven).misses
+    discretize(driven, 16)
+    assert cache.cache_info(driven).misses == misses
+    # a system that is no longer referenced leaves the cache
+    cache.clear_cache(system)
+    assert cache.cache_info(system) == (0, 0, ())
+    probe = PeriodicSystem.constant([[-1.0]], [[1.0]], [[1.0]])
+    monodromy(probe)
+    ref = weakref.ref(probe)
+    del probe
+    gc.collect()
+    assert ref() is None

@@ -18,7 +18,7 @@ import rotorrandom
 from rotorrandom.errors import InputError, RotorRandomWarning, UnstableSystemError
 from rotorrandom.flapping import FlappingEquation, flapping_crossing_rate
 from rotorrandom.flapping.figure2 import stability_boundary
-from rotorrandom.periodic import PeriodicSystem
+from rotorrandom.periodic import PeriodicSystem, covariance, harmonic_psd
 from rotorrandom.simulation import simulate
 from rotorrandom.spectra import FilterSpectrum, FirstOrder, ShapingFilter, crossing_rate
 
@@ -48,7 +48,7 @@ def ensemble(request):
 
 def test_variance_matches_periodic_lyapunov(ensemble):
     mu, system, ds = ensemble
-    exact = system.series([INPUT.shaping_filter()]).covariance(azimuth=ds.azimuth.values)
+    exact = covariance(system.series([INPUT.shaping_filter()]), azimuth=ds.azimuth.values)
     z = (ds.variance - exact.mean_output_variance.values) / ds.variance_standard_error
     assert abs(float(z.squeeze())) < 4.0
     # variance by azimuth, 64 correlated bins: |z| < 4.5 (Bonferroni 64 x 7e-6)
@@ -66,7 +66,7 @@ def test_psd_matches_harmonic_transfer(ensemble):
     _, system, ds = ensemble
     omega = ds.omega.values
     band = (omega >= 0.0) & (omega <= 3.0)
-    exact = np.asarray(system.harmonic_psd(INPUT, omega[band]).values).real.ravel()
+    exact = np.asarray(harmonic_psd(system, INPUT, omega[band]).values).real.ravel()
     psd = ds.psd.values[band, 0]
     se = ds.psd_standard_error.values[band, 0]
     z = (psd - exact) / se
@@ -253,7 +253,7 @@ def test_figures_of_an_ensemble():
     system = flapping(0.3)
     ds = simulate(system, [INPUT], revolutions=32, realizations=16, rng=2, segment_revolutions=8)
     omega = ds.omega.values[ds.omega.values >= 0]
-    fig = ensemble_psd(ds, system.harmonic_psd(INPUT, omega))
+    fig = ensemble_psd(ds, harmonic_psd(system, INPUT, omega))
     assert isinstance(fig, Figure)
     assert len(fig.axes[0].lines) == 2  # simulation and exact
     fig = ensemble_variance_by_azimuth(ds)

@@ -44,29 +44,37 @@ damping (gamma/8)(1 + (4/3) mu sin psi), stiffness 1 + gamma mu cos psi
 
 Quasi-static linear strip theory without reversed-flow treatment, stall,
 compressibility or inflow dynamics is a small-advance-ratio model; above
-mu = 0.5 (where the reversed-flow region r < mu R |sin psi| reaches half the
-span) a :class:`~rotorrandom.errors.RotorRandomWarning` says so.
+``NO_REVERSE_FLOW_ADVANCE_RATIO`` = 0.5 (where the reversed-flow region
+r < mu R |sin psi| reaches half the span) a
+:class:`~rotorrandom.errors.RotorRandomWarning` says so. The hard limit of the
+advance ratio is the package's one, :data:`rotorrandom.flapping.equation.ADVANCE_RATIO`.
 """
 
 from __future__ import annotations
 
-import math
 import warnings
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError, RotorRandomWarning
-from rotorrandom.periodic import PeriodicSystem
-from rotorrandom.periodic._checks import integer
+from rotorrandom.flapping.equation import ADVANCE_RATIO
+from rotorrandom.options import ForwardFlightInput, SolutionRoute, check_option
+from rotorrandom.periodic import PeriodicSystem, covariance
+from rotorrandom.quantities import check_integer
 
-__all__ = ["ForwardFlightInput", "forward_flight_rms", "forward_flight_system"]
+__all__ = ["forward_flight_rms", "forward_flight_system"]
 
-ForwardFlightInput = Literal["gust", "angle_of_attack"]
+#: Validity limit of the strip theory used here, which has no reverse-flow treatment
+#: (an element met by the flow from its trailing edge is given the lift of one met
+#: from its leading edge): at mu = 0.5 the reversed-flow region r < mu R |sin psi|
+#: reaches half the span at psi = 270 deg. Above it a warning; the hard limit of the
+#: advance ratio is ADVANCE_RATIO of rotorrandom.flapping.equation.
+NO_REVERSE_FLOW_ADVANCE_RATIO = 0.5
 
-#: Advance ratio above which the quasi-static linear model is flagged.
-ADVANCE_RATIO_LIMIT = 0.5
+#: The route of the RMS values (periodic Lyapunov equation), the word of options.
+_ROUTE: SolutionRoute = "periodic-lyapunov"
 
 #: Harmonics of the coefficient arrays (U_T cos psi and U_T^2 reach 2/rev).
 _K = 2
@@ -90,22 +98,10 @@ def _product(f: np.ndarray, g: np.ndarray) -> np.ndarray:
 
 
 def _check_advance_ratio(advance_ratio: Any) -> float:
-    if isinstance(advance_ratio, bool):
-        raise InputError(f"advance_ratio = {advance_ratio!r}: must be a real number >= 0")
-    try:
-        mu = float(advance_ratio)
-    except (TypeError, ValueError):
-        raise InputError(
-            f"advance_ratio = {advance_ratio!r}: must be a real number >= 0"
-        ) from None
-    if not math.isfinite(mu) or mu < 0:
-        raise InputError(
-            f"advance_ratio = {advance_ratio!r}: must be finite and >= 0 "
-            "(mu = V cos(alpha_shaft) / (Omega R))"
-        )
-    if mu > ADVANCE_RATIO_LIMIT:
+    mu = ADVANCE_RATIO.check(advance_ratio)
+    if mu > NO_REVERSE_FLOW_ADVANCE_RATIO:
         warnings.warn(
-            f"advance_ratio = {mu:g} > {ADVANCE_RATIO_LIMIT}: beyond the range of the "
+            f"advance_ratio = {mu:g} > {NO_REVERSE_FLOW_ADVANCE_RATIO}: beyond the range of the "
             "quasi-static linear strip theory used (no reversed flow, stall or inflow "
             "dynamics); results are indicative only",
             RotorRandomWarning,
@@ -179,8 +175,10 @@ def forward_flight_system(
     model : ElementModel
         With a chord and ``rotor_speed > 0`` [rad/s].
     advance_ratio : float
-        mu >= 0. Above 0.5 a :class:`~rotorrandom.errors.RotorRandomWarning` is
-        issued: beyond the quasi-static linear theory's range.
+        mu, within :data:`rotorrandom.flapping.equation.ADVANCE_RATIO` ([0, 10]).
+        Above ``NO_REVERSE_FLOW_ADVANCE_RATIO`` (0.5) a
+        :class:`~rotorrandom.errors.RotorRandomWarning` is issued: beyond the
+        range of the strip theory without reverse flow.
     input : {"gust", "angle_of_attack"}
         ``"gust"``: a vertical gust w [m/s] uniform over the span, element force
         ``rho a c l U_T / 2`` per unit w. ``"angle_of_attack"``: the report's uniform
@@ -198,11 +196,10 @@ def forward_flight_system(
     Raises
     ------
     InputError
-        Bad ``advance_ratio`` (negative, non-finite), ``input``, or a model without
-        chord or rotor speed.
+        Bad ``advance_ratio`` (outside [0, 10] or not a number), ``input``, or a
+        model without chord or rotor speed.
     """
-    if input not in get_args(ForwardFlightInput):
-        raise InputError(f"input = {input!r}: allowed are {get_args(ForwardFlightInput)}")
+    check_option("input", input, ForwardFlightInput)
     _check_model(model)
     mu = _check_advance_ratio(advance_ratio)
     omega = float(model.rotor_speed)
@@ -270,7 +267,7 @@ def forward_flight_rms(
 
     The periodic system of :func:`forward_flight_system` (gust input), in series
     with the gust shaping filter in azimuth time, solved by the periodic Lyapunov
-    equation (``PeriodicSystem.covariance``): the cyclostationary covariance over
+    equation (:func:`rotorrandom.periodic.covariance`): the cyclostationary covariance over
     the revolution and its time average. At mu = 0 this is the hover result of
     :func:`rotorrandom.bending_rms` with a spanwise fully correlated gust
     (eq. 4.2.8, eq. 4.4.20 for the moments).
@@ -284,7 +281,7 @@ def forward_flight_rms(
         over the span. A ``"rad/s"`` spectrum is converted by
         ``to_azimuth(model.rotor_speed)``; a ``"per rev"`` one is used as given.
     advance_ratio : float
-        mu >= 0 (warning above 0.5, see :func:`forward_flight_system`).
+        mu in [0, 10] (warning above 0.5, see :func:`forward_flight_system`).
     azimuth_steps : int
         Uniform azimuth steps per revolution of the covariance (its reporting grid
         and the time average, trapezoidal, spectrally accurate).
@@ -307,7 +304,7 @@ def forward_flight_rms(
         If the blade in forward flight is unstable (Floquet multiplier >= 1).
     """
     system = forward_flight_system(model, advance_ratio, input="gust")
-    steps = integer("azimuth_steps", azimuth_steps, 1)
+    steps = check_integer("azimuth_steps", azimuth_steps, minimum=1)
     unit = getattr(gust_spectrum, "frequency_unit", None)
     if unit == "rad/s":
         gust = gust_spectrum.to_azimuth(float(model.rotor_speed))
@@ -322,7 +319,7 @@ def forward_flight_rms(
         gust = gust.shaping_filter()  # raises InputError when not rational
     if not all(hasattr(gust, k) for k in ("a", "b", "c", "d")):
         raise InputError(f"gust_spectrum = {gust_spectrum!r}: has no shaping filter")
-    cov = _balanced(system, model).series([gust]).covariance(steps=steps)
+    cov = covariance(_balanced(system, model).series([gust]), steps=steps)
     m = model.elements if hasattr(model, "elements") else system.n_states // 2
     mean = np.sqrt(np.clip(cov.mean_output_variance.values, 0.0, None))
     by_azimuth = np.sqrt(np.clip(cov.output_variance.values, 0.0, None))
@@ -348,7 +345,7 @@ def forward_flight_rms(
         advance_ratio=float(advance_ratio),
         rotor_speed=float(model.rotor_speed),
         azimuth_steps=steps,
-        method="periodic-lyapunov",
-        source="PeriodicSystem.covariance of forward_flight_system in series with the gust filter",
+        method=_ROUTE,
+        source="periodic.covariance of forward_flight_system in series with the gust filter",
     )
     return ds

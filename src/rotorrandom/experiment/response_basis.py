@@ -22,6 +22,7 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
+from rotorrandom.periodic import PeriodicSystem, harmonic_transfer, require_stable
 
 __all__ = [
     "IdentificationMethod",
@@ -50,7 +51,6 @@ def model_io(model: Any) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, .
     """
     from rotorrandom.experiment.rig import TeeterRotor
     from rotorrandom.flapping import FlappingEquation
-    from rotorrandom.periodic import PeriodicSystem
 
     if isinstance(model, FlappingEquation):
         return ("alpha",), ("flapping",), ("harmonic", "constant", "report")
@@ -129,8 +129,6 @@ def _hat_values(nodes: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 def _harmonic_matrix(system, omega: np.ndarray, nodes: np.ndarray, harmonics: int) -> np.ndarray:
     """M[p, i, j, k] = sum_n |G_n(w_i - n)_pj|^2 phi_k(w_i - n) (exact, uncorrelated inputs)."""
-    from rotorrandom.periodic import harmonic_transfer
-
     n_range = np.arange(-harmonics, harmonics + 1)
     nu = (omega[:, None] - n_range[None, :]).reshape(-1)
     g = harmonic_transfer(system, nu, harmonics)  # (n_w * (2N+1), 2N+1, p, m)
@@ -251,7 +249,7 @@ def response_matrix(
             model.require_stable(method)  # cached Floquet check
         else:
             system = model.to_periodic_system() if isinstance(model, FlappingEquation) else model
-            system.require_stable()
+            require_stable(system)
         if harmonics is not None:
             matrix = _harmonic_matrix(system, w, nodes, int(harmonics))
         else:

@@ -28,6 +28,7 @@ import xarray as xr
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.equation import FlappingEquation
 from rotorrandom.flapping.report_method import solve_report_method
+from rotorrandom.periodic import covariance, harmonic_psd
 
 __all__ = [
     "REPORT_OMEGA_MAX",
@@ -188,7 +189,7 @@ def flapping_psd(
             residual=solution.residual,
         )
     if method == "harmonic":
-        psd = equation.to_periodic_system().harmonic_psd(alpha_spectrum, omega, harmonics=harmonics)
+        psd = harmonic_psd(equation, alpha_spectrum, omega, harmonics=harmonics)
         return _dataarray(np.asarray(psd.values).real, omega, method, **_plain(psd.attrs))
     psd, _ = simulation_estimates(
         equation, alpha_spectrum, omega, realizations=realizations, revolutions=revolutions,
@@ -296,7 +297,7 @@ def flapping_variance(
         return FlappingVariance(solution.variance(), None, None, method)
     if method == "harmonic":
         system = equation.to_periodic_system().series([alpha_spectrum.shaping_filter()])
-        cov = system.covariance(steps=azimuth_steps)
+        cov = covariance(system, steps=azimuth_steps)
         states = cov["state_covariance"].isel(state=slice(0, 2), state2=slice(0, 2))
         return FlappingVariance(
             float(cov["mean_output_variance"].values.ravel()[0]),

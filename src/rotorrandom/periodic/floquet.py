@@ -6,7 +6,8 @@ homogeneous solutions decay iff every multiplier has modulus < 1 (Floquet 1883;
 for rotor dynamics see Friedmann, Hammond & Woo 1977, "Efficient numerical
 treatment of periodic systems with application to stability problems",
 Int. J. Numer. Meth. Eng. 11). A second, independent route is the eigenvalue
-problem of the truncated Hill (harmonic balance) matrix, :func:`hill_exponents`.
+problem of the truncated Hill (harmonic balance) matrix,
+:func:`rotorrandom.periodic.harmonic.hill_exponents`.
 """
 
 from __future__ import annotations
@@ -16,21 +17,23 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from rotorrandom.errors import InputError
-from rotorrandom.periodic._checks import integer
-from rotorrandom.periodic._propagation import (
+from rotorrandom.errors import UnstableSystemError
+from rotorrandom.periodic.cache import memo
+from rotorrandom.periodic.propagation import (
     default_substeps_per_rev,
     interval_maps,
     reduce_products,
 )
+from rotorrandom.periodic.system import as_periodic_system
+from rotorrandom.quantities import check_integer
 
 __all__ = [
-    "as_periodic_system",
     "characteristic_exponents",
     "floquet_multipliers",
-    "hill_exponents",
     "is_stable",
     "monodromy",
+    "require_stable",
+    "require_stable_multipliers",
 ]
 
 #: Multipliers with modulus >= 1 - STABILITY_MARGIN count as unstable: the monodromy is
@@ -40,35 +43,6 @@ STABILITY_MARGIN = 1e-10
 #: The period is cut into this many intervals, each integrated with an equal share
 #: of the sub-steps and then multiplied in a tree (bounded memory, batched work).
 _INTERVALS = 64
-
-
-def as_periodic_system(obj: Any, name: str = "system") -> Any:
-    """The PeriodicSystem of ``obj`` (itself, or ``obj.to_periodic_system()``).
-
-    Parameters
-    ----------
-    obj : PeriodicSystem or object with ``to_periodic_system()``
-        E.g. a ``FlappingEquation``.
-    name : str
-        Argument name used in the error message.
-
-    Returns
-    -------
-    PeriodicSystem
-        The system.
-
-    Raises
-    ------
-    InputError
-        If ``obj`` has no ``to_periodic_system`` method.
-    """
-    convert = getattr(obj, "to_periodic_system", None)
-    if convert is None:
-        raise InputError(
-            f"{name}: expected a PeriodicSystem or an object with to_periodic_system(); "
-            f"got {type(obj).__name__}"
-        )
-    return convert()
 
 
 def monodromy(system: Any, substeps: int | None = None) -> np.ndarray:
@@ -81,14 +55,16 @@ def monodromy(system: Any, substeps: int | None = None) -> np.ndarray:
     substeps : int, optional
         Starting Magnus sub-steps per revolution (rounded up to a multiple of
         128); refined by doubling until the a-posteriori error estimate is met,
-        then Richardson-extrapolated (see ``_propagation.interval_maps``). The
-        default (at least 512) gives the monodromy of the flapping equation to
-        about 1e-14 against ``solve_ivp`` (DOP853, rtol 1e-13); see the tests.
+        then Richardson-extrapolated (see
+        :func:`~rotorrandom.periodic.propagation.interval_maps`). The default
+        (at least 512) gives the monodromy of the flapping equation to about
+        1e-14 against ``solve_ivp`` (DOP853, rtol 1e-13); see the tests.
 
     Returns
     -------
     ndarray (n, n), real
-        Phi(2 pi, 0), read-only (cached on the system).
+        Phi(2 pi, 0), read-only (computed once per system and sub-step count,
+        :mod:`rotorrandom.periodic.cache`).
 
     Notes
     -----
@@ -101,21 +77,20 @@ def monodromy(system: Any, substeps: int | None = None) -> np.ndarray:
     system = as_periodic_system(system)
     if substeps is None:
         substeps = default_substeps_per_rev(system)
-    substeps = integer("substeps", substeps, 1)
+    substeps = check_integer("substeps", substeps, minimum=1)
     per_interval = -(-substeps // _INTERVALS)
-    key = ("monodromy", per_interval)
-    cached = system._cache.get(key)
-    if cached is not None:
-        return cached
-    if system.is_constant:
-        phi = scipy.linalg.expm(2 * np.pi * system.a[system.harmonics].real)
-    else:
-        edges = 2 * np.pi * np.arange(_INTERVALS + 1) / _INTERVALS
-        maps = interval_maps(system, edges[:-1], edges[1:], per_interval, noise=False)
-        phi = reduce_products(maps.transition)
-    phi.flags.writeable = False
-    system._cache[key] = phi
-    return phi
+
+    def compute() -> np.ndarray:
+        if system.is_constant:
+            phi = scipy.linalg.expm(2 * np.pi * system.a[system.harmonics].real)
+        else:
+            edges = 2 * np.pi * np.arange(_INTERVALS + 1) / _INTERVALS
+            maps = interval_maps(system, edges[:-1], edges[1:], per_interval, noise=False)
+            phi = reduce_products(maps.transition)
+        phi.flags.writeable = False
+        return phi
+
+    return memo(system, ("monodromy", per_interval), compute)
 
 
 def floquet_multipliers(system: Any) -> np.ndarray:
@@ -142,7 +117,7 @@ def characteristic_exponents(system: Any) -> np.ndarray:
     Parameters
     ----------
     system : PeriodicSystem or object with ``to_periodic_system()``
-        The linear periodic system (e.g. a ``FlappingEquation``).
+        As for :func:`floquet_multipliers`.
 
     Returns
     -------
@@ -175,41 +150,47 @@ def is_stable(system: Any) -> bool:
     return bool(np.max(np.abs(floquet_multipliers(system))) < 1.0 - STABILITY_MARGIN)
 
 
-def hill_exponents(system: Any, harmonics: int) -> np.ndarray:
-    """Characteristic exponents from the truncated Hill matrix (harmonic balance).
+def require_stable(system: Any) -> None:
+    """Raise :class:`UnstableSystemError` unless all multipliers are inside the unit circle.
 
-    Seeking ``x(t) = exp(lambda t) sum_n X_n exp(i n t)`` in ``x' = A(t) x`` gives
-    the eigenvalue problem ``lambda X = (T(A) - i diag(n) I) X`` with ``T(A)`` the
-    block-Toeplitz matrix of the coefficients a_{n-k}, n, k = -N..N (Hill's
-    method; e.g. Lopez & Wereley, or Peters & Hohenemser 1971, "Application of
-    the Floquet transition matrix to problems of lifting rotor stability",
-    J. AHS 16). Each exponent appears (approximately) 2N+1 times, shifted by
-    integers ``i k``; the copies best resolved by the truncation are those whose
-    eigenvectors are centred on harmonic 0, and these are returned.
+    The test of :func:`is_stable` (modulus ``>= 1 - STABILITY_MARGIN`` is
+    unstable or marginal), as a guard before a stationary response is computed.
 
     Parameters
     ----------
     system : PeriodicSystem or object with ``to_periodic_system()``
-        The linear periodic system (e.g. a ``FlappingEquation``).
-    harmonics : int
-        Truncation N (>= the system's K; accuracy improves exponentially with N for
-        smooth coefficients).
+        The system whose stationary response is wanted.
 
-    Returns
-    -------
-    ndarray (n,), complex
-        Exponents with imaginary parts reduced to [-1/2, 1/2] (mod i), sorted by
-        decreasing real part. Compare with :func:`characteristic_exponents`.
+    Raises
+    ------
+    UnstableSystemError
+        With the largest multiplier as ``multiplier``.
     """
-    from rotorrandom.periodic.harmonic import hill_matrix
+    require_stable_multipliers(floquet_multipliers(system))
 
-    system = as_periodic_system(system)
-    N = integer("harmonics", harmonics, 0)
-    n = system.n_states
-    values, vectors = np.linalg.eig(hill_matrix(system, N))
-    energy = np.abs(vectors.reshape(2 * N + 1, n, -1)) ** 2
-    energy = energy.sum(axis=1)  # (2N+1, eig)
-    centroid = (np.arange(-N, N + 1)[:, None] * energy).sum(axis=0) / energy.sum(axis=0)
-    chosen = values[np.argsort(np.abs(centroid), kind="stable")[:n]]
-    reduced = chosen - 1j * np.round(chosen.imag)
-    return reduced[np.argsort(-reduced.real, kind="stable")]
+
+def require_stable_multipliers(multipliers: Any) -> None:
+    """Raise :class:`UnstableSystemError` unless every multiplier has modulus < 1.
+
+    The rule of :func:`require_stable` for multipliers already at hand (e.g. the
+    eigenvalues of the product of an exact discretisation's transitions).
+
+    Parameters
+    ----------
+    multipliers : array_like (n,), complex
+        Floquet multipliers (eigenvalues of a monodromy matrix).
+
+    Raises
+    ------
+    UnstableSystemError
+        If the largest modulus is ``>= 1 - STABILITY_MARGIN``; ``multiplier`` is it.
+    """
+    mult = np.asarray(multipliers, dtype=complex).reshape(-1)
+    worst = mult[np.argmax(np.abs(mult))]
+    if abs(worst) >= 1.0 - STABILITY_MARGIN:
+        raise UnstableSystemError(
+            f"the periodic system is unstable: Floquet multiplier {worst:.6g} has modulus "
+            f"{abs(worst):.12g} >= 1 (or within {STABILITY_MARGIN:g} of it), so no "
+            "stationary (time-averaged) response exists",
+            multiplier=complex(worst),
+        )

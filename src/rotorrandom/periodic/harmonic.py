@@ -35,10 +35,18 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
-from rotorrandom.periodic._checks import integer
-from rotorrandom.periodic.floquet import as_periodic_system
+from rotorrandom.periodic.cache import memo
+from rotorrandom.periodic.floquet import require_stable
+from rotorrandom.periodic.system import as_periodic_system
+from rotorrandom.quantities import check_integer, check_number
 
-__all__ = ["block_toeplitz", "harmonic_psd", "harmonic_transfer", "hill_matrix"]
+__all__ = [
+    "block_toeplitz",
+    "harmonic_psd",
+    "harmonic_transfer",
+    "hill_exponents",
+    "hill_matrix",
+]
 
 #: Bytes of complex work arrays per batch of frequencies.
 _CHUNK_BYTES = 32e6
@@ -90,6 +98,45 @@ def hill_matrix(system: Any, harmonics: int) -> np.ndarray:
     n = system.n_states
     shifts = np.repeat(np.arange(-harmonics, harmonics + 1), n)
     return block_toeplitz(system.a, harmonics) - 1j * np.diag(shifts.astype(float))
+
+
+def hill_exponents(system: Any, harmonics: int) -> np.ndarray:
+    """Characteristic exponents from the truncated Hill matrix (harmonic balance).
+
+    Seeking ``x(t) = exp(lambda t) sum_n X_n exp(i n t)`` in ``x' = A(t) x`` gives
+    the eigenvalue problem ``lambda X = (T(A) - i diag(n) I) X`` with ``T(A)`` the
+    block-Toeplitz matrix of the coefficients a_{n-k}, n, k = -N..N (Hill's
+    method; e.g. Lopez & Wereley, or Peters & Hohenemser 1971, "Application of
+    the Floquet transition matrix to problems of lifting rotor stability",
+    J. AHS 16). Each exponent appears (approximately) 2N+1 times, shifted by
+    integers ``i k``; the copies best resolved by the truncation are those whose
+    eigenvectors are centred on harmonic 0, and these are returned.
+
+    Parameters
+    ----------
+    system : PeriodicSystem or object with ``to_periodic_system()``
+        The linear periodic system (e.g. a ``FlappingEquation``).
+    harmonics : int
+        Truncation N (>= the system's K; accuracy improves exponentially with N for
+        smooth coefficients).
+
+    Returns
+    -------
+    ndarray (n,), complex
+        Exponents with imaginary parts reduced to [-1/2, 1/2] (mod i), sorted by
+        decreasing real part. Compare with
+        :func:`~rotorrandom.periodic.characteristic_exponents`.
+    """
+    system = as_periodic_system(system)
+    N = check_integer("harmonics", harmonics, minimum=0)
+    n = system.n_states
+    values, vectors = np.linalg.eig(hill_matrix(system, N))
+    energy = np.abs(vectors.reshape(2 * N + 1, n, -1)) ** 2
+    energy = energy.sum(axis=1)  # (2N+1, eig)
+    centroid = (np.arange(-N, N + 1)[:, None] * energy).sum(axis=0) / energy.sum(axis=0)
+    chosen = values[np.argsort(np.abs(centroid), kind="stable")[:n]]
+    reduced = chosen - 1j * np.round(chosen.imag)
+    return reduced[np.argsort(-reduced.real, kind="stable")]
 
 
 def _frequencies(name: str, values: Any) -> np.ndarray:
@@ -145,11 +192,11 @@ def harmonic_transfer(system: Any, nu: Any, harmonics: int) -> np.ndarray:
     """
     system = as_periodic_system(system)
     nu = _frequencies("nu", nu)
-    N = integer("harmonics", harmonics, 0)
+    N = check_integer("harmonics", harmonics, minimum=0)
     n, m, p = system.n_states, system.n_inputs, system.n_outputs
     size = (2 * N + 1) * n
-    key = ("transfer", N)
-    if key not in system._cache:
+
+    def decompose() -> tuple:
         hill = hill_matrix(system, N)
         b_col = block_toeplitz(system.b, N)[:, N * m : (N + 1) * m]
         c_big = block_toeplitz(system.c, N)
@@ -158,8 +205,9 @@ def harmonic_transfer(system: Any, nu: Any, harmonics: int) -> np.ndarray:
         cond = float(np.linalg.cond(vec))
         # C V and V^-1 B: G(nu) = C V diag(1 / (i nu - lam)) V^-1 B + D
         eig = (lam, c_big @ vec, np.linalg.solve(vec, b_col)) if np.isfinite(cond) else None
-        system._cache[key] = (hill, b_col, c_big, d_col, eig, cond)
-    hill, b_col, c_big, d_col, eig, cond = system._cache[key]
+        return hill, b_col, c_big, d_col, eig, cond
+
+    hill, b_col, c_big, d_col, eig, cond = memo(system, ("transfer", N), decompose)
     out = np.empty((nu.size, (2 * N + 1) * p, m), dtype=complex)
     if eig is not None and cond <= _EIG_COND_LIMIT:
         lam, left, right = eig
@@ -207,8 +255,8 @@ def _side_band_rows(system: Any, omega: np.ndarray, N: int, rtol: float) -> np.n
     """
     n, m, p = system.n_states, system.n_inputs, system.n_outputs
     size = (2 * N + 1) * n
-    key = ("side_band", N)
-    if key not in system._cache:
+
+    def decompose() -> tuple:
         hill_t = hill_matrix(system, N).T
         b_big = block_toeplitz(system.b, N)
         c_row = block_toeplitz(system.c, N)[N * p : (N + 1) * p, :]
@@ -219,8 +267,9 @@ def _side_band_rows(system: Any, omega: np.ndarray, N: int, rtol: float) -> np.n
         if np.isfinite(cond):
             # (p, size) and (size, (2N+1) m) factors of the resolvent row
             eig = (lam, np.linalg.solve(vec, c_row.T).T, vec.T @ b_big)
-        system._cache[key] = (hill_t, b_big, c_row, d_row, eig, cond)
-    hill_t, b_big, c_row, d_row, eig, cond = system._cache[key]
+        return hill_t, b_big, c_row, d_row, eig, cond
+
+    hill_t, b_big, c_row, d_row, eig, cond = memo(system, ("side_band", N), decompose)
     # rounding of the eigen route grows like cond(V) eps; keep it 100x below rtol
     if eig is not None and cond <= min(_EIG_COND_LIMIT, 1e-2 * rtol / np.finfo(float).eps):
         lam, left, right = eig
@@ -312,7 +361,7 @@ def harmonic_psd(
     Notes
     -----
     The resolvent ``(i w I - H)^-1`` is applied through the eigen-decomposition
-    of the Hill matrix (one per truncation, cached on the system), which costs
+    of the Hill matrix (one per truncation, cached per system), which costs
     O(size) per frequency; if the eigenvectors are too ill-conditioned for
     ``rtol`` (``cond(V) eps > 0.01 rtol``), batched LU solves are used instead.
     """
@@ -320,15 +369,14 @@ def harmonic_psd(
     omega = _frequencies("omega", omega)
     if not callable(input_psd):
         raise InputError(f"input_psd: expected a callable omega -> PSD; got {input_psd!r}")
-    system.require_stable()
+    require_stable(system)
     attrs: dict[str, Any] = {}
     if harmonics is not None:
-        N = integer("harmonics", harmonics, 0)
+        N = check_integer("harmonics", harmonics, minimum=0)
         psd = _psd_fixed(system, input_psd, omega, N, rtol)
     else:
-        if not rtol > 0:
-            raise InputError(f"rtol: must be positive; got {rtol!r}")
-        cap = integer("max_harmonics", max_harmonics, 0)
+        rtol = check_number("rtol", rtol, minimum=0.0, minimum_open=True)
+        cap = check_integer("max_harmonics", max_harmonics, minimum=0)
         N = min(max(2, 2 * system.harmonics), cap) if system.harmonics else 0
         psd = _psd_fixed(system, input_psd, omega, N, rtol)
         change = np.inf

@@ -18,31 +18,34 @@ the exact time-averaged PSD (harmonic transfer functions).
 
 from __future__ import annotations
 
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 import scipy.linalg
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.periodic._checks import integer
-from rotorrandom.periodic._propagation import (
+from rotorrandom.options import Noise, check_option
+from rotorrandom.periodic.cache import memo
+from rotorrandom.periodic.floquet import require_stable
+from rotorrandom.periodic.propagation import (
     default_substeps_per_rev,
     interval_maps,
     prefix_sequence,
     reduce_sequence,
 )
-from rotorrandom.periodic.floquet import as_periodic_system
+from rotorrandom.periodic.system import as_periodic_system
+from rotorrandom.quantities import check_integer
 
-__all__ = ["Noise", "covariance", "step_maps"]
-
-Noise = Literal["white"]
+__all__ = ["covariance", "step_maps"]
 
 
 def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, float]:
     """Transitions and noise covariances of the ``steps`` equal steps of one revolution.
 
-    Computed once per ``(steps, substeps)`` and cached on the system.
+    Computed once per system and ``(steps, substeps)``
+    (:mod:`rotorrandom.periodic.cache`); :func:`covariance` and
+    :func:`~rotorrandom.periodic.discretize` share them.
 
     Parameters
     ----------
@@ -57,18 +60,18 @@ def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, flo
     transition, noise_covariance : ndarray (steps, n, n)
         ``Phi(t_{k+1}, t_k)`` and ``Q_k = int Phi(t_{k+1}, s) B B^T Phi(t_{k+1}, s)^T ds``.
     substeps : int
-        Magnus sub-steps per step used (see ``_propagation.interval_maps``).
+        Magnus sub-steps per step used (see
+        :func:`~rotorrandom.periodic.propagation.interval_maps`).
     error_estimate : float
         A-posteriori relative error estimate before extrapolation.
     """
     per = -(-default_substeps_per_rev(system) // steps)
-    key = ("steps", steps, per)
-    cached = system._cache.get(key)
-    if cached is None:
+
+    def compute() -> tuple[np.ndarray, np.ndarray, int, float]:
         edges = 2 * np.pi * np.arange(steps + 1) / steps
-        cached = tuple(interval_maps(system, edges[:-1], edges[1:], per))
-        system._cache[key] = cached
-    return cached
+        return tuple(interval_maps(system, edges[:-1], edges[1:], per))
+
+    return memo(system, ("steps", steps, per), compute)
 
 
 def covariance(
@@ -116,20 +119,20 @@ def covariance(
     -----
     For a constant system P is constant and equals
     ``scipy.linalg.solve_continuous_lyapunov(A, -B B^T)``. The step maps come from
-    the fourth-order Magnus / Van Loan scheme of ``_propagation``
+    the fourth-order Magnus / Van Loan scheme of
+    :mod:`~rotorrandom.periodic.propagation`
     (exact for constant systems); the tests measure agreement with a direct
     ``solve_ivp`` integration of the Lyapunov ODE to about 1e-10.
     """
     system = as_periodic_system(system)
-    if noise not in get_args(Noise):
-        raise InputError(f"noise: {noise!r} is not one of {get_args(Noise)}")
-    steps = integer("steps", steps, 1)
+    check_option("noise", noise, Noise)
+    steps = check_integer("steps", steps, minimum=1)
     if np.any(system.d):
         raise InputError(
             "d: the system has a non-zero feed-through D, so white noise reaches the "
             "output directly and its variance is infinite; use a strictly proper system"
         )
-    system.require_stable()
+    require_stable(system)
     phi, q, per, estimate = step_maps(system, steps)
     phi_rev, w_rev = reduce_sequence(phi, q)
     p0 = scipy.linalg.solve_discrete_lyapunov(phi_rev, w_rev)
@@ -194,7 +197,7 @@ def covariance(
         },
         coords=coords,
         attrs={
-            "method": "periodic lyapunov",
+            "method": "periodic-lyapunov",
             "noise": "unit white",
             "steps": steps,
             "substeps_per_step": per,

@@ -5,9 +5,12 @@
 t the azimuth (rotor speed 1). Every model of the report is of this form
 (DESIGN.md): the flapping blade in forward flight (eq. 3.1.1, 3.3.9), the
 discretised blade in hover (eq. 4.2.1, constant), the blade in forward flight.
-The exact methods (Floquet multipliers, harmonic transfer functions and the
-time-averaged PSD, the periodic Lyapunov covariance, the exact discretisation)
-live in the sibling modules and are offered here as methods.
+The system is a value (read-only coefficients) that the solvers take:
+:func:`~rotorrandom.periodic.floquet_multipliers`,
+:func:`~rotorrandom.periodic.harmonic_psd`, :func:`~rotorrandom.periodic.covariance`,
+:func:`~rotorrandom.periodic.discretize` and the others are module functions of
+the sibling modules, which import this one; this module imports none of them.
+What they derive from a system is cached in :mod:`rotorrandom.periodic.cache`.
 """
 
 from __future__ import annotations
@@ -16,15 +19,12 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
-from rotorrandom.errors import InputError, UnstableSystemError
-from rotorrandom.periodic import floquet as _floquet
-from rotorrandom.periodic import harmonic as _harmonic
-from rotorrandom.periodic import lyapunov as _lyapunov
-from rotorrandom.periodic._checks import integer
-from rotorrandom.periodic.discretize import discretize as _discretize
+from rotorrandom.errors import InputError
+from rotorrandom.quantities import check_integer
 
-__all__ = ["PeriodicSystem"]
+__all__ = ["PeriodicSystem", "as_periodic_system"]
 
 #: Relative tolerance of the conjugate-symmetry check (real-valued matrices in time).
 _REAL_RTOL = 1e-10
@@ -146,7 +146,6 @@ class PeriodicSystem:
         self.state_names = _labels("state_names", state_names, n, "state")
         self.input_names = _labels("input_names", input_names, m, "input")
         self.output_names = _labels("output_names", output_names, p, "output")
-        self._cache: dict[Any, Any] = {}
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -203,12 +202,12 @@ class PeriodicSystem:
         -------
         PeriodicSystem
         """
-        harmonics = integer("harmonics", harmonics, 0)
+        harmonics = check_integer("harmonics", harmonics, minimum=0)
         samples = (
-            max(8 * (harmonics + 1), 32) if samples is None else integer("samples", samples, 1)
+            max(8 * (harmonics + 1), 32)
+            if samples is None
+            else check_integer("samples", samples, minimum=2 * harmonics + 1)
         )
-        if samples < 2 * harmonics + 1:
-            raise InputError(f"samples: need >= 2*harmonics+1 = {2 * harmonics + 1}; got {samples}")
         t = 2 * np.pi * np.arange(samples) / samples
         values = [tuple(np.asarray(m, dtype=float) for m in matrices(float(ti))) for ti in t]
         if len(values[0]) not in (3, 4):
@@ -317,8 +316,6 @@ class PeriodicSystem:
                 f"filters: shaping filters in different time units {sorted(units)}; the system "
                 "has one time (azimuth: convert rad/s filters with .to_azimuth(rotor_speed))"
             )
-        import scipy.linalg
-
         af = scipy.linalg.block_diag(*[bl[0] for bl in blocks])
         bf = scipy.linalg.block_diag(*[bl[1] for bl in blocks])
         cf = scipy.linalg.block_diag(*[bl[2] for bl in blocks])
@@ -349,30 +346,35 @@ class PeriodicSystem:
             output_names=self.output_names,
         )
 
-    # ------------------------------------------------------------------ methods
-    # The exact methods are the module functions, bound as methods: one signature,
-    # one docstring, ``self`` in the place of their ``system`` argument.
-    monodromy = _floquet.monodromy
-    floquet_multipliers = _floquet.floquet_multipliers
-    characteristic_exponents = _floquet.characteristic_exponents
-    is_stable = _floquet.is_stable
-    harmonic_transfer = _harmonic.harmonic_transfer
-    harmonic_psd = _harmonic.harmonic_psd
-    covariance = _lyapunov.covariance
-    discretize = _discretize
 
-    def require_stable(self) -> None:
-        """Raise :class:`UnstableSystemError` unless all multipliers are inside the unit circle.
+def as_periodic_system(obj: Any, name: str = "system") -> PeriodicSystem:
+    """The PeriodicSystem of ``obj`` (itself, or ``obj.to_periodic_system()``).
 
-        The same test as :func:`rotorrandom.periodic.is_stable` (modulus
-        ``>= 1 - 1e-10`` is unstable or marginal).
-        """
-        mult = self.floquet_multipliers()
-        worst = mult[np.argmax(np.abs(mult))]
-        if abs(worst) >= 1.0 - _floquet.STABILITY_MARGIN:
-            raise UnstableSystemError(
-                f"the periodic system is unstable: Floquet multiplier {worst:.6g} has modulus "
-                f"{abs(worst):.12g} >= 1 (or within {_floquet.STABILITY_MARGIN:g} of it), so no "
-                "stationary (time-averaged) response exists",
-                multiplier=complex(worst),
-            )
+    Every solver of :mod:`rotorrandom.periodic` takes its ``system`` argument
+    through this function, so a model (e.g. a ``FlappingEquation``) can be
+    passed where a system is.
+
+    Parameters
+    ----------
+    obj : PeriodicSystem or object with ``to_periodic_system()``
+        E.g. a ``FlappingEquation``.
+    name : str
+        Argument name used in the error message.
+
+    Returns
+    -------
+    PeriodicSystem
+        The system.
+
+    Raises
+    ------
+    InputError
+        If ``obj`` has no ``to_periodic_system`` method.
+    """
+    convert = getattr(obj, "to_periodic_system", None)
+    if convert is None:
+        raise InputError(
+            f"{name}: expected a PeriodicSystem or an object with to_periodic_system(); "
+            f"got {type(obj).__name__}"
+        )
+    return convert()

@@ -26,7 +26,7 @@ def ensemble_psd(
     result : xarray.Dataset
         From :func:`rotorrandom.simulate`.
     exact : xarray.DataArray, optional
-        An exact PSD over ``omega`` (e.g. ``PeriodicSystem.harmonic_psd``), drawn as a line.
+        An exact PSD over ``omega`` (e.g. ``rotorrandom.periodic.harmonic_psd``), drawn as a line.
     output : str, optional
         Output to draw (default the first).
 

@@ -3,7 +3,7 @@
 The system ``x' = A(t) x + B(t) w``, ``y = C(t) x`` (w unit white noise; a system
 with coloured inputs is first put in series with their shaping filters) is
 stepped with its exact discretisation over one revolution,
-``x_{k+1} = F_k x_k + L_k z_k`` (:meth:`PeriodicSystem.discretize`), which is
+``x_{k+1} = F_k x_k + L_k z_k`` (:func:`rotorrandom.periodic.discretize`), which is
 computed once and reused every revolution.
 
 Vectorisation. Within a block of revolutions, write ``x_{r,k} = Phi_k x_{r,0} +
@@ -41,7 +41,10 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
-from rotorrandom.errors import InputError, UnstableSystemError
+from rotorrandom.errors import InputError
+from rotorrandom.periodic import as_periodic_system, discretize
+from rotorrandom.periodic.floquet import require_stable_multipliers
+from rotorrandom.periodic.propagation import prefix_sequence
 from rotorrandom.simulation._random import RandomArgument, as_seed_sequence
 from rotorrandom.simulation.statistics import (
     StatisticsConfig,
@@ -91,9 +94,6 @@ class EnsembleProblem:
     @classmethod
     def from_discrete(cls, discrete: Any) -> EnsembleProblem:
         """Build from a :class:`~rotorrandom.periodic.DiscretePeriodic`; raise if unstable."""
-        from rotorrandom.periodic._propagation import prefix_sequence
-        from rotorrandom.periodic.floquet import STABILITY_MARGIN
-
         F = np.asarray(discrete.transition, dtype=float)
         L = np.asarray(discrete.noise_cholesky, dtype=float)
         n = F.shape[1]
@@ -101,17 +101,8 @@ class EnsembleProblem:
         prefix_phi, prefix_q = prefix_sequence(F, L @ np.swapaxes(L, 1, 2))
         prefix = np.concatenate([np.eye(n)[None], prefix_phi])
         # multipliers from the exact discretisation's product (the monodromy), so no
-        # second monodromy computation (PeriodicSystem.require_stable) is needed
-        multipliers = np.linalg.eigvals(prefix[-1])
-        worst = multipliers[np.argmax(np.abs(multipliers))]
-        # the same rule as rotorrandom.periodic.is_stable
-        if abs(worst) >= 1.0 - STABILITY_MARGIN:
-            raise UnstableSystemError(
-                f"system: unstable, Floquet multiplier {worst:.6g} has modulus "
-                f"{abs(worst):.6g} >= 1 - {STABILITY_MARGIN:g}, so no stationary ensemble "
-                "exists",
-                multiplier=complex(worst),
-            )
+        # second monodromy computation is needed; the rule of periodic.require_stable
+        require_stable_multipliers(np.linalg.eigvals(prefix[-1]))
         p0 = scipy.linalg.solve_discrete_lyapunov(prefix[-1], prefix_q[-1])
         p0 = 0.5 * (p0 + p0.T)
         covariance = np.concatenate(
@@ -195,8 +186,6 @@ def simulate_block(
 
 
 def _as_system(system: Any, inputs: Sequence[Any] | None) -> Any:
-    from rotorrandom.periodic.floquet import as_periodic_system
-
     system = as_periodic_system(system)
     if inputs is not None:
         system = _with_filters(system, inputs)
@@ -330,7 +319,7 @@ def simulate(
         raise InputError(f"levels = {levels!r}: allowed are distinct finite numbers")
     seed = as_seed_sequence(rng)
     full = _as_system(system, inputs)
-    problem = EnsembleProblem.from_discrete(full.discretize(steps_per_rev))
+    problem = EnsembleProblem.from_discrete(discretize(full, steps_per_rev))
     config = StatisticsConfig(steps_per_rev, segment_revolutions, level_values)
     n_blocks = math.ceil(realizations / realization_block)
     sizes = [min(realization_block, realizations - b * realization_block) for b in range(n_blocks)]

@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from rotorrandom.periodic._checks import integer
-from rotorrandom.periodic.floquet import as_periodic_system
 from rotorrandom.periodic.lyapunov import step_maps
+from rotorrandom.periodic.system import as_periodic_system
+from rotorrandom.quantities import check_integer
 
 __all__ = ["DiscretePeriodic", "discretize", "psd_square_root"]
 
@@ -124,15 +124,15 @@ def discretize(system: Any, steps_per_rev: int) -> DiscretePeriodic:
 
     Notes
     -----
-    The maps are computed by the fourth-order Magnus / Van Loan
-    scheme on sub-steps (``_propagation``); for a constant system they equal
+    The maps are computed by the fourth-order Magnus / Van Loan scheme on
+    sub-steps (:mod:`~rotorrandom.periodic.propagation`); for a constant system they equal
     ``expm(A h)`` and Van Loan's integral exactly. The tests check that the product
     of the transitions equals the monodromy and that the Q_k recursion reproduces
     the periodic Lyapunov covariance of an independent ``solve_ivp`` integration.
     Stability is not required.
     """
     system = as_periodic_system(system)
-    steps = integer("steps_per_rev", steps_per_rev, 1)
+    steps = check_integer("steps_per_rev", steps_per_rev, minimum=1)
     phi, q, per, _ = step_maps(system, steps)
     azimuth = 2 * np.pi * np.arange(steps) / steps
     _, _, c, _ = system.matrices(azimuth)

@@ -48,6 +48,17 @@ from rotorrandom.errors import RotorRandomWarning
 if TYPE_CHECKING:
     from rotorrandom.periodic.system import PeriodicSystem
 
+__all__ = [
+    "IntervalMaps",
+    "compose",
+    "default_substeps_per_rev",
+    "interval_maps",
+    "prefix_sequence",
+    "reduce_products",
+    "reduce_sequence",
+    "substep_maps",
+]
+
 _R3 = math.sqrt(3.0) / 6.0
 _NODES = (0.5 - _R3, 0.5 + _R3)
 _COMM = math.sqrt(3.0) / 12.0
@@ -66,6 +77,16 @@ def default_substeps_per_rev(system: PeriodicSystem) -> int:
     At least 512, and enough that ``h * rho <= 1`` with rho the norm bound
     ``sum_k |a_k|`` of A(t) (the Magnus series converges for ``h |A| < pi``).
     :func:`interval_maps` refines from here until its error estimate is met.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        The system (its state-matrix coefficients ``a``).
+
+    Returns
+    -------
+    int
+        A power of two in [512, 32768].
     """
     rho = float(np.linalg.norm(system.a, ord=2, axis=(1, 2)).sum())
     count = max(MIN_SUBSTEPS_PER_REV, math.ceil(2 * np.pi * rho))
@@ -76,7 +97,21 @@ def default_substeps_per_rev(system: PeriodicSystem) -> int:
 def compose(
     later_phi: np.ndarray, later_q: np.ndarray, early_phi: np.ndarray, early_q: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Combine interval maps: (later) o (early), batched over leading axes."""
+    """Combine interval maps: (later) o (early), batched over leading axes.
+
+    Parameters
+    ----------
+    later_phi, later_q : ndarray (..., n, n)
+        Transition and noise covariance of the later interval.
+    early_phi, early_q : ndarray (..., n, n)
+        Those of the earlier interval.
+
+    Returns
+    -------
+    phi, q : ndarray (..., n, n)
+        ``later_phi @ early_phi`` and ``later_phi early_q later_phi^T + later_q``
+        (symmetrised).
+    """
     phi = later_phi @ early_phi
     q = later_phi @ early_q @ np.swapaxes(later_phi, -1, -2) + later_q
     return phi, 0.5 * (q + np.swapaxes(q, -1, -2))
@@ -86,6 +121,16 @@ def reduce_sequence(phi: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndar
     """Compose a time-ordered sequence of maps along axis -3 (earliest first).
 
     Pairwise tree reduction: log2(length) batched compositions.
+
+    Parameters
+    ----------
+    phi, q : ndarray (..., J, n, n)
+        Transitions and noise covariances of J consecutive intervals.
+
+    Returns
+    -------
+    phi, q : ndarray (..., n, n)
+        The map over all J intervals.
     """
     while phi.shape[-3] > 1:
         if phi.shape[-3] % 2:
@@ -101,7 +146,18 @@ def reduce_sequence(phi: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 
 def reduce_products(phi: np.ndarray) -> np.ndarray:
-    """Time-ordered product of transitions along axis -3 (earliest first), tree reduced."""
+    """Time-ordered product of transitions along axis -3 (earliest first), tree reduced.
+
+    Parameters
+    ----------
+    phi : ndarray (..., J, n, n)
+        Transitions of J consecutive intervals.
+
+    Returns
+    -------
+    ndarray (..., n, n)
+        ``phi[J-1] @ ... @ phi[0]``.
+    """
     while phi.shape[-3] > 1:
         if phi.shape[-3] % 2:
             n = phi.shape[-1]
@@ -116,6 +172,16 @@ def prefix_sequence(phi: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndar
 
     Returns ``(Phi_k, Q_k)`` of the map from the start of element 0 to the end
     of element k, for every k (Hillis-Steele scan: log2(length) batched steps).
+
+    Parameters
+    ----------
+    phi, q : ndarray (J, n, n)
+        Transitions and noise covariances of J consecutive intervals.
+
+    Returns
+    -------
+    phi, q : ndarray (J, n, n)
+        The maps from the start of interval 0 to the end of interval k.
     """
     phi = phi.copy()
     q = q.copy()
@@ -137,8 +203,26 @@ def substep_maps(
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Magnus maps of every sub-step: arrays (J, substeps, n, n).
 
-    ``Q`` is ``None`` when ``noise`` is false (only transitions are computed).
-    ``t_start`` and ``t_stop`` are 1-D float arrays of equal length.
+    Fourth-order Magnus exponent with two Gauss-Legendre nodes; the noise
+    covariance from Van Loan's augmented exponential of the same order.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        The system ``x' = A(t) x + B(t) w``.
+    t_start, t_stop : ndarray (J,)
+        Interval ends [rad], 1-D float arrays of equal length.
+    substeps : int
+        Equal sub-steps per interval.
+    noise : bool
+        Whether to compute the noise covariances.
+
+    Returns
+    -------
+    phi : ndarray (J, substeps, n, n)
+        Sub-step transitions.
+    q : ndarray (J, substeps, n, n) or None
+        Sub-step noise covariances; ``None`` when ``noise`` is false.
     """
     h = (t_stop - t_start) / substeps
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
@@ -200,7 +284,19 @@ def _relative_change(fine: np.ndarray | None, coarse: np.ndarray | None) -> floa
 
 
 class IntervalMaps(NamedTuple):
-    """Result of :func:`interval_maps`."""
+    """Result of :func:`interval_maps`.
+
+    Parameters
+    ----------
+    transition : ndarray (J, n, n)
+        ``Phi(t_stop, t_start)`` of each interval.
+    noise_covariance : ndarray (J, n, n) or None
+        ``Q(t_stop, t_start)`` of each interval (None without noise).
+    substeps : int
+        Sub-steps per interval finally used.
+    error_estimate : float
+        A-posteriori relative error estimate before extrapolation.
+    """
 
     transition: np.ndarray
     noise_covariance: np.ndarray | None
@@ -228,6 +324,17 @@ def interval_maps(
     is then far more accurate (measured: monodromy of the flapping system 6e-15,
     of Mathieu's equation on a transition curve 2e-14 at 512 sub-steps per
     revolution). A constant system (exact at any step) is integrated in one step.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        The system ``x' = A(t) x + B(t) w`` (w unit white noise).
+    t_start, t_stop : array_like (J,)
+        Interval ends [rad].
+    substeps : int
+        Starting number of Magnus sub-steps per interval.
+    noise : bool
+        Whether to compute the noise covariances Q.
 
     Returns
     -------
