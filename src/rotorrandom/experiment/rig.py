@@ -385,7 +385,9 @@ class TeeterRotor:
                 out[:, 1, 1] = symmetric(nu)
             return out
 
-        psd = system.harmonic_psd(csd, w, harmonics=harmonics)
+        from rotorrandom.periodic import harmonic_psd
+
+        psd = harmonic_psd(system, csd, w, harmonics=harmonics)
         values = np.real(np.einsum("wpp->wp", np.asarray(psd.values)))
         attrs = {"sides": "two", "frequency_unit": "per rev", "method": method}
         return xr.Dataset(
@@ -400,7 +402,9 @@ class TeeterRotor:
 
 @functools.lru_cache(maxsize=64)
 def _require_stable(rotor: TeeterRotor, method: str) -> None:
-    rotor.to_periodic_system(method).require_stable()
+    from rotorrandom.periodic import require_stable
+
+    require_stable(rotor.to_periodic_system(method))
 
 
 # ----------------------------------------------------------------------------- turbulence
