@@ -58,10 +58,31 @@ def test_bad_rotor_input_is_refused_and_high_mu_warns():
         FlappingEquation.from_rotor(4, -0.1)
     with pytest.raises(InputError, match="lock_number = nan"):
         FlappingEquation.from_rotor(float("nan"), 0.1)
-    with pytest.warns(RotorRandomWarning, match="beyond 0.3"):
+    with pytest.warns(RotorRandomWarning, match=r"eq\. 3\.1\.1: advance_ratio = 0\.45 is beyond"):
         FlappingEquation.from_rotor(4, 0.45)
-    with pytest.raises(InputError, match="method = 'exact'"):
+    with pytest.raises(InputError, match="method = 'exact': allowed values are"):
         flapping_psd(FlappingEquation.from_rotor(4, 0.1), SPECTRUM, [0.0], method="exact")
+
+
+def test_rotor_limits_are_the_one_quantity_rule():
+    # the Lock number and advance ratio limits are LOCK_NUMBER and ADVANCE_RATIO, the
+    # rules the case schemas use too; beyond them nothing is computed
+    from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER
+
+    with pytest.raises(InputError, match=r"lock_number = 1e\+300: allowed is") as info:
+        FlappingEquation.from_rotor(1e300, 0.3)
+    assert LOCK_NUMBER.allowed in str(info.value)
+    with pytest.raises(InputError, match=r"advance_ratio = 11: allowed is") as info:
+        FlappingEquation.from_rotor(4, 11)
+    assert ADVANCE_RATIO.allowed in str(info.value)
+    with pytest.raises(InputError, match="lock_number = True"):
+        FlappingEquation.from_rotor(True, 0.3)
+    # at the limits themselves the equation is built (the warning is eq. 3.1.1's validity)
+    with pytest.warns(RotorRandomWarning, match="eq. 3.1.1"):
+        eq = FlappingEquation.from_rotor(LOCK_NUMBER.maximum, ADVANCE_RATIO.maximum)
+    assert eq.c1 == LOCK_NUMBER.maximum / 8
+    with pytest.raises(InputError, match="panel = 'e': allowed values are 'a', 'b', 'c', 'd'"):
+        figure2_equation("e")
 
 
 def test_constant_coefficients_every_method_agrees():

@@ -29,6 +29,8 @@ from rotorrandom.flapping.methods import flapping_variance
 
 __all__ = ["flapping_crossing_rate"]
 
+_LEVELS = "allowed is a finite number or a 1-D array of finite numbers [rad]"
+
 
 def _phi(x):
     return np.exp(-0.5 * x**2) / np.sqrt(2 * np.pi)
@@ -54,6 +56,12 @@ def flapping_crossing_rate(equation, alpha_spectrum, level, *, azimuth_steps: in
         the time average (expected up-crossings per radian of azimuth), and
         ``per_rev(level)`` = 2 pi mean_rate.
     """
+    try:
+        a = np.atleast_1d(np.asarray(level, dtype=float))[:, None]
+    except (TypeError, ValueError):
+        raise InputError(f"level = {level!r}: {_LEVELS}") from None
+    if a.ndim != 2 or not np.all(np.isfinite(a)):
+        raise InputError(f"level = {level!r}: {_LEVELS}")
     result = flapping_variance(equation, alpha_spectrum, azimuth_steps=azimuth_steps)
     cov = result.state_covariance
     p11 = cov.isel(state=0, state2=0).values.real
@@ -61,12 +69,6 @@ def flapping_crossing_rate(equation, alpha_spectrum, level, *, azimuth_steps: in
     p12 = cov.isel(state=0, state2=1).values.real
     s1, s2 = np.sqrt(p11), np.sqrt(p22)
     r = p12 / (s1 * s2)
-    try:
-        a = np.atleast_1d(np.asarray(level, dtype=float))[:, None]
-    except (TypeError, ValueError):
-        raise InputError(f"level = {level!r}: must be a number or array of numbers [rad]") from None
-    if a.ndim != 2 or not np.all(np.isfinite(a)):
-        raise InputError(f"level = {level!r}: must be finite, scalar or 1-D [rad]")
     m = r * s2 * a / s1
     s = s2 * np.sqrt(1 - r**2)
     rate = _phi(a / s1) / s1 * (s * _phi(m / s) + m * scipy.special.ndtr(m / s))

@@ -25,7 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from rotorrandom.errors import InputError, RotorRandomWarning
-from rotorrandom.quantities import Quantity
+from rotorrandom.periodic import PeriodicSystem
+from rotorrandom.quantities import Quantity, check_number
+from rotorrandom.spectra import Spectrum
+from rotorrandom.spectra.base import ScaledSpectrum
 
 __all__ = [
     "ADVANCE_RATIO",
@@ -62,18 +65,6 @@ ADVANCE_RATIO = Quantity(
 #: Advance ratio up to which the report considers eq. 3.1.1 valid (Section 3.1 and
 #: Appendix B: "valid up to about mu = 0.3").
 LINEAR_THEORY_ADVANCE_RATIO = 0.3
-
-
-def _finite(name: str, value: float, *, non_negative: bool = False) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} = {value!r}: must be a real number") from None
-    if not math.isfinite(value):
-        raise InputError(f"{name} = {value!r}: must be finite")
-    if non_negative and value < 0:
-        raise InputError(f"{name} = {value!r}: must be >= 0")
-    return value
 
 
 def _sin_coefficients(amplitude: float, phase: float) -> tuple[complex, complex]:
@@ -116,7 +107,7 @@ class FlappingEquation:
 
     def __post_init__(self) -> None:
         for name in ("c1", "a1", "c2", "a2", "c3", "a3", "th1", "th2", "th3"):
-            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+            object.__setattr__(self, name, check_number(name, getattr(self, name)))
 
     @classmethod
     def from_rotor(cls, lock_number: float, advance_ratio: float) -> FlappingEquation:
@@ -125,9 +116,10 @@ class FlappingEquation:
         Parameters
         ----------
         lock_number : float
-            Blade Lock number gamma (> 0; typically 4 to 12 for helicopters).
+            Blade Lock number gamma (:data:`LOCK_NUMBER`: in (0, 100]; typically 4 to 12
+            for helicopters).
         advance_ratio : float
-            Advance ratio mu (>= 0). Above
+            Advance ratio mu (:data:`ADVANCE_RATIO`: in [0, 10]). Above
             :data:`LINEAR_THEORY_ADVANCE_RATIO` (0.3) a
             :class:`~rotorrandom.errors.RotorRandomWarning` says that eq. 3.1.1,
             linearised in mu, is outside the range the report gives it.
@@ -138,14 +130,13 @@ class FlappingEquation:
             With c1 = c3 = gamma/8, c2 = 1, a1 = a2 = gamma mu/6, a3 = gamma mu/3,
             th1 = 0, th2 = pi/2, th3 = 0 (EQUATIONS.md, Section 2).
         """
-        gamma = _finite("lock_number", lock_number)
-        if gamma <= 0:
-            raise InputError(f"lock_number = {lock_number!r}: must be > 0")
-        mu = _finite("advance_ratio", advance_ratio, non_negative=True)
+        gamma = LOCK_NUMBER.check(lock_number)
+        mu = ADVANCE_RATIO.check(advance_ratio)
         if mu > LINEAR_THEORY_ADVANCE_RATIO:
             warnings.warn(
-                f"advance_ratio = {mu:g} is beyond {LINEAR_THEORY_ADVANCE_RATIO}, the range in "
-                "which the report takes the linearised flapping equation 3.1.1 to be valid",
+                f"eq. 3.1.1: advance_ratio = {mu:g} is beyond {LINEAR_THEORY_ADVANCE_RATIO}, the "
+                "range in which the report takes the flapping equation 3.1.1, linearised in the "
+                "advance ratio, to be valid",
                 RotorRandomWarning,
                 stacklevel=2,
             )
@@ -190,8 +181,6 @@ class FlappingEquation:
         -------
         rotorrandom.periodic.PeriodicSystem
         """
-        from rotorrandom.periodic import PeriodicSystem
-
         a = np.zeros((3, 2, 2), dtype=complex)
         b = np.zeros((3, 2, 1), dtype=complex)
         c = np.zeros((3, 1, 2), dtype=complex)
@@ -227,18 +216,11 @@ def angle_of_attack_spectrum(gust_spectrum, rotor_speed: float, radius: float):
     rotorrandom.spectra.Spectrum
         Two-sided spectrum of alpha [rad^2 per (rad/rev)] in azimuth frequency.
     """
-    omega = _finite("rotor_speed", rotor_speed)
-    r = _finite("radius", radius)
-    if omega <= 0:
-        raise InputError(f"rotor_speed = {rotor_speed!r}: must be > 0 rad/s")
-    if r <= 0:
-        raise InputError(f"radius = {radius!r}: must be > 0 m")
-    from rotorrandom.spectra import Spectrum
-    from rotorrandom.spectra.base import ScaledSpectrum
-
+    omega = check_number("rotor_speed", rotor_speed, minimum=0.0, minimum_open=True, unit="rad s-1")
+    r = check_number("radius", radius, minimum=0.0, minimum_open=True, unit="m")
     if not isinstance(gust_spectrum, Spectrum):
         raise InputError(
-            f"gust_spectrum = {gust_spectrum!r}: must be a rotorrandom.spectra.Spectrum"
+            f"gust_spectrum = {gust_spectrum!r}: allowed is a rotorrandom.spectra.Spectrum"
         )
     spectrum = gust_spectrum
     if spectrum.frequency_unit != "per rev":

@@ -16,21 +16,31 @@ points are added.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
+from typing import Literal
 
 import numpy as np
 import xarray as xr
 
-from rotorrandom.errors import InputError
-from rotorrandom.flapping.equation import FlappingEquation
+from rotorrandom.errors import InputError, RotorRandomWarning
+from rotorrandom.flapping.equation import ADVANCE_RATIO, FlappingEquation
 from rotorrandom.flapping.methods import flapping_psd, flapping_variance, simulation_estimates
+from rotorrandom.options import check_option
+from rotorrandom.periodic import is_stable
+from rotorrandom.spectra import FirstOrder
 
 __all__ = [
     "FIGURE2_PANELS",
+    "Figure2Panel",
     "advance_ratio_sweep",
     "figure2_dataset",
     "stability_boundary",
 ]
+
+# TODO(options): the panels of report Figure 2 (a vocabulary of this study only)
+Figure2Panel = Literal["a", "b", "c", "d"]
+"""Panels of report Figure 2."""
 
 #: panel -> (a1 = a2, input bandwidth b)
 FIGURE2_PANELS: dict[str, tuple[float, float]] = {
@@ -43,11 +53,9 @@ FIGURE2_PANELS: dict[str, tuple[float, float]] = {
 ANALYTIC_METHODS = ("constant", "report", "harmonic")
 
 
-def figure2_equation(panel: str) -> FlappingEquation:
+def figure2_equation(panel: Figure2Panel) -> FlappingEquation:
     """The flapping equation of a Figure 2 panel."""
-    if panel not in FIGURE2_PANELS:
-        raise InputError(f"panel = {panel!r}: must be one of {', '.join(FIGURE2_PANELS)}")
-    a, _ = FIGURE2_PANELS[panel]
+    a, _ = FIGURE2_PANELS[check_option("panel", panel, Figure2Panel)]
     return FlappingEquation(c1=0.5, a1=a, c2=1.0, a2=a, c3=0.5, a3=0.4)
 
 
@@ -82,8 +90,6 @@ def figure2_dataset(
         variance), ``negative_values(panel)`` of the report method, and for the
         simulation ``psd_lower``/``psd_upper`` and ``variance_standard_error``.
     """
-    from rotorrandom.spectra import FirstOrder
-
     omega = np.arange(0, 2.5 + 1e-12, 1 / 64) if omega is None else np.asarray(omega, float)
     methods = [*ANALYTIC_METHODS, *(("simulation",) if simulation else ())]
     panels = list(FIGURE2_PANELS)
@@ -151,7 +157,7 @@ def stability_boundary(lock_number: float, *, upper: float = 2.0, tol: float = 1
     lock_number : float
     upper : float
         First guess of an unstable advance ratio; doubled until the equation is
-        unstable there (up to 64).
+        unstable there (up to the advance-ratio limit, :data:`ADVANCE_RATIO`).
     tol : float
         Absolute tolerance in advance ratio.
 
@@ -159,24 +165,21 @@ def stability_boundary(lock_number: float, *, upper: float = 2.0, tol: float = 1
     -------
     float
     """
-    import warnings
-
-    from rotorrandom.errors import RotorRandomWarning
-    from rotorrandom.periodic import is_stable
+    top = ADVANCE_RATIO.maximum
 
     def stable(mu: float) -> bool:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RotorRandomWarning)
             return is_stable(FlappingEquation.from_rotor(lock_number, mu))
 
-    lo, hi = 0.0, float(upper)
+    lo, hi = 0.0, min(float(upper), top)
     while stable(hi):
-        lo, hi = hi, 2 * hi
-        if hi > 64:
+        if hi >= top:
             raise InputError(
-                f"lock_number = {lock_number!r}: eq. 3.1.1 is stable up to advance ratio 64; "
-                "no stability boundary found"
+                f"lock_number = {lock_number!r}: eq. 3.1.1 is stable up to advance ratio "
+                f"{top:g}, the limit of the advance ratio; no stability boundary found"
             )
+        lo, hi = hi, min(2 * hi, top)
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if stable(mid) else (lo, mid)
@@ -215,10 +218,6 @@ def advance_ratio_sweep(
         ``rms(advance_ratio, method)``, ``variance_error(advance_ratio, method)``
         against the exact method, attrs ``stability_boundary``.
     """
-    import warnings
-
-    from rotorrandom.errors import RotorRandomWarning
-
     boundary = stability_boundary(lock_number)
     mus = (np.linspace(0, 0.98 * boundary, points) if advance_ratios is None
            else np.asarray(advance_ratios, float))

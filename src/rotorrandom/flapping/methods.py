@@ -19,7 +19,6 @@ Methods (one vocabulary for :func:`flapping_psd` and :func:`flapping_variance`):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, get_args
 
 import numpy as np
 import scipy.integrate
@@ -28,25 +27,18 @@ import xarray as xr
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.equation import FlappingEquation
 from rotorrandom.flapping.report_method import solve_report_method
+from rotorrandom.options import FlappingMethod, check_option
+from rotorrandom.periodic import covariance, harmonic_psd
+from rotorrandom.simulation import simulate
+from rotorrandom.spectra import Spectrum, modulated
 
 __all__ = [
     "REPORT_OMEGA_MAX",
-    "FlappingMethod",
     "FlappingVariance",
     "flapping_psd",
     "flapping_variance",
     "simulation_estimates",
 ]
-
-FlappingMethod = Literal["constant", "report", "harmonic", "simulation"]
-METHODS: tuple[str, ...] = get_args(FlappingMethod)
-
-
-def _check_method(method: str) -> str:
-    if method not in METHODS:
-        raise InputError(f"method = {method!r}: must be one of {', '.join(map(repr, METHODS))}")
-    return method
-
 
 def _check_equation(equation) -> FlappingEquation:
     if not isinstance(equation, FlappingEquation):
@@ -64,8 +56,6 @@ REPORT_OMEGA_MAX = 24.0
 
 def _check_spectrum(spectrum):
     """The input spectrum must be a Spectrum in azimuth (per-rev) frequency."""
-    from rotorrandom.spectra import Spectrum
-
     if not isinstance(spectrum, Spectrum):
         raise InputError(
             f"alpha_spectrum = {spectrum!r}: must be a rotorrandom.spectra.Spectrum "
@@ -89,8 +79,6 @@ def _check_omega(omega) -> np.ndarray:
 
 def modulated_input(equation: FlappingEquation, alpha_spectrum):
     """Time-averaged spectrum of (c3 + a3 sin(t + th3)) alpha(t), eq. 2.3.6 / A-3."""
-    from rotorrandom.spectra import modulated
-
     return modulated(alpha_spectrum, equation.input_modulation())
 
 
@@ -163,7 +151,7 @@ def flapping_psd(
     """
     equation = _check_equation(equation)
     alpha_spectrum = _check_spectrum(alpha_spectrum)
-    method = _check_method(method)
+    method = check_option("method", method, FlappingMethod)
     omega = _check_omega(omega)
     if method == "constant":
         return _dataarray(constant_psd(equation, alpha_spectrum, omega), omega, method)
@@ -188,7 +176,8 @@ def flapping_psd(
             residual=solution.residual,
         )
     if method == "harmonic":
-        psd = equation.to_periodic_system().harmonic_psd(alpha_spectrum, omega, harmonics=harmonics)
+        system = equation.to_periodic_system()
+        psd = harmonic_psd(system, alpha_spectrum, omega, harmonics=harmonics)
         return _dataarray(np.asarray(psd.values).real, omega, method, **_plain(psd.attrs))
     psd, _ = simulation_estimates(
         equation, alpha_spectrum, omega, realizations=realizations, revolutions=revolutions,
@@ -283,7 +272,7 @@ def flapping_variance(
     """
     equation = _check_equation(equation)
     alpha_spectrum = _check_spectrum(alpha_spectrum)
-    method = _check_method(method)
+    method = check_option("method", method, FlappingMethod)
     if method == "constant":
         return FlappingVariance(_constant_variance(equation, alpha_spectrum), None, None, method)
     if method == "report":
@@ -296,7 +285,7 @@ def flapping_variance(
         return FlappingVariance(solution.variance(), None, None, method)
     if method == "harmonic":
         system = equation.to_periodic_system().series([alpha_spectrum.shaping_filter()])
-        cov = system.covariance(steps=azimuth_steps)
+        cov = covariance(system, steps=azimuth_steps)
         states = cov["state_covariance"].isel(state=slice(0, 2), state2=slice(0, 2))
         return FlappingVariance(
             float(cov["mean_output_variance"].values.ravel()[0]),
@@ -347,8 +336,6 @@ def simulation_estimates(
     variance : FlappingVariance
         Time-averaged variance, its standard error and the variance by azimuth.
     """
-    from rotorrandom.simulation import simulate
-
     equation = _check_equation(equation)
     alpha_spectrum = _check_spectrum(alpha_spectrum)
     result = simulate(

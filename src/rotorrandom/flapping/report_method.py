@@ -36,7 +36,7 @@ import numpy as np
 import scipy.sparse
 import scipy.sparse.linalg
 
-from rotorrandom.errors import InputError
+from rotorrandom.quantities import check_integer, check_number
 
 __all__ = ["ReportSolution", "solve_report_method"]
 
@@ -117,15 +117,9 @@ def solve_report_method(
     -------
     ReportSolution
     """
-    n = int(points_per_rev)
-    if n != points_per_rev or n < 2:
-        raise InputError(f"points_per_rev = {points_per_rev!r}: must be an integer >= 2")
-    try:
-        omega_max = float(omega_max)
-    except (TypeError, ValueError):
-        raise InputError(f"omega_max = {omega_max!r}: must be a number > 1 per rev") from None
-    if not np.isfinite(omega_max) or omega_max <= 1.0:
-        raise InputError(f"omega_max = {omega_max!r}: must be a finite frequency > 1 per rev")
+    n = check_integer("points_per_rev", points_per_rev, minimum=2)
+    omega_max = check_number("omega_max", omega_max, minimum=1.0, minimum_open=True,
+                             unit="per rev")
     last = int(np.ceil(omega_max * n))
     k = np.arange(last + 1)
     omega = k / n
