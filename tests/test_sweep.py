@@ -119,6 +119,46 @@ def test_bad_sweep_files_name_key_value_and_allowed(plugin, tmp_path):
         load_sweep(write_sweep(tmp_path, sweep_text(a=(1.0, 1.0))))
 
 
+def test_misspelt_or_unknown_table_is_refused_with_the_nearest_one(plugin, tmp_path):
+    misspelt = sweep_text().replace("[grid]", "[grd]")
+    with pytest.raises(CaseError, match=r"\[grd\]: unknown table \(did you mean \[grid\]\?\)"):
+        load_sweep(write_sweep(tmp_path, misspelt))
+    unknown = sweep_text() + "[output]\nfolder = 'x'\n"
+    with pytest.raises(CaseError, match=r"\[output\]: unknown table; valid tables: sweep, grid"):
+        load_sweep(write_sweep(tmp_path, unknown))
+
+
+def _flapping_file(grid: str) -> dict:
+    return {"sweep": {"model": "flapping"}, "grid": grid,
+            "fixed": {"advance_ratio": 0.1, "bandwidth": 0.5}}
+
+
+def test_grid_values_equal_after_validation_are_refused():
+    # 4 and 4.0 are one Lock number: the second point would overwrite the first
+    with pytest.raises(CaseError, match=r"grid\.lock_number = \[4, 4\.0\]: repeats a value"):
+        SweepDefinition.from_dict(_flapping_file({"lock_number": [4, 4.0]}))
+    # distinct values pass, and an int is a float
+    sweep = SweepDefinition.from_dict(_flapping_file({"lock_number": [4, 8.0]}))
+    assert [p.parameters["lock_number"] for p in sweep.points] == [4.0, 8.0]
+
+
+def test_flapping_point_limits_are_the_rotor_quantities():
+    # a bool is not a Lock number; the limits are LOCK_NUMBER, ADVANCE_RATIO, BANDWIDTH
+    with pytest.raises(CaseError, match=r"lock_number = True"):
+        SweepDefinition.from_dict(_flapping_file({"lock_number": [True]}))
+    with pytest.raises(CaseError, match=r"lock_number = 1e\+300: allowed is a finite number in "
+                                        r"\(0, 100\]"):
+        SweepDefinition.from_dict(_flapping_file({"lock_number": [1e300]}))
+    with pytest.raises(CaseError, match=r"advance_ratio = 11\.0: allowed is"):
+        SweepDefinition.from_dict({**_flapping_file({"lock_number": [4.0]}),
+                                   "fixed": {"advance_ratio": 11.0, "bandwidth": 0.5}})
+    with pytest.raises(CaseError, match=r"bandwidth = 0\.0: allowed is a finite number > 0"):
+        SweepDefinition.from_dict({**_flapping_file({"lock_number": [4.0]}),
+                                   "fixed": {"advance_ratio": 0.1, "bandwidth": 0.0}})
+    with pytest.raises(CaseError, match=r"method = 'lyapunov'"):
+        SweepDefinition.from_dict(_flapping_file({"lock_number": [4.0], "method": ["lyapunov"]}))
+
+
 def test_store_resume_and_error_records(plugin, tmp_path):
     sweep = load_sweep(write_sweep(tmp_path, sweep_text()))
     out = tmp_path / "store"
@@ -235,6 +275,37 @@ def test_shipped_example_sweep_is_valid():
     assert sweep.model == "flapping"
     assert len(sweep.points) == 2 * 4 * 2 * 5
     assert len({p.key for p in sweep.points}) == len(sweep.points)
+    # the packaged sweep by name is the same file
+    assert [p.key for p in load_sweep("sweep-flapping").points] == [p.key for p in sweep.points]
+
+
+def test_packaged_sweep_point_keys_and_definition_unchanged():
+    # Existing stores resume only if the point keys (hash of the validated parameters) and
+    # the canonical definition (sweep.json) stay as they were: values computed before the
+    # schemas moved to rotorrandom.cases (issue 10).
+    import hashlib
+
+    sweep = load_sweep("sweep-flapping")
+    keys = [p.key for p in sweep.points]
+    assert (keys[0], keys[-1]) == ("96b816ab7bdbb82eb5cb", "3091863dbc01666a1fea")
+    assert hashlib.sha256(" ".join(keys).encode()).hexdigest() == (
+        "c88637c5a6b1c1957851555e81331523f0e0ef00f09e025930ec49e12f2ac88a"
+    )
+    assert hashlib.sha256(sweep.canonical().encode()).hexdigest() == (
+        "bed8e6b720fb8e26163e29fc3f85eccb699459047e40d979b4ef537515a728ee"
+    )
+
+
+def test_sweep_command_names_a_missing_file_and_writes_nothing(tmp_path):
+    from click.testing import CliRunner
+
+    from rotorrandom.cli import main
+
+    out = tmp_path / "store"
+    result = CliRunner().invoke(main, ["sweep", str(tmp_path / "nope.toml"), "--out", str(out)])
+    assert result.exit_code == 1
+    assert "does not exist" in result.output
+    assert not out.exists()
 
 
 def _flapping_sweep(methods, **fixed):
@@ -261,4 +332,9 @@ def test_flapping_model_points(tmp_path):
     sim_se = float(ds.variance_standard_error.sel({"method": "simulation"}))
     assert abs(variance["simulation"] - exact) < 4 * sim_se
     assert set(ds.status.values) == {"ok"}
+    # the exact variance says how it was obtained in the options.SolutionRoute word
+    lyapunov = next(p for p in SweepDefinition.from_dict(data).points
+                    if p.coordinates["method"] == "variance")
+    stored = load_dataset(tmp_path / "flap" / "points" / f"{lyapunov.key}.nc")
+    assert stored["variance"].attrs["method"] == "periodic-lyapunov"
     shutil.rmtree(tmp_path / "flap")

@@ -6,7 +6,7 @@ import click
 
 
 @click.command("sweep")
-@click.argument("sweep_file", type=click.Path(exists=True, dir_okay=False))
+@click.argument("sweep_file")
 @click.option("--out", "out", required=True, type=click.Path(file_okay=False),
               help="Results store folder (resumed if it exists).")
 @click.option("--scheduler", default=None, help="Address of a running dask scheduler.")
@@ -18,7 +18,10 @@ import click
 @click.option("--progress/--no-progress", default=True, show_default=True)
 def command(sweep_file: str, out: str, scheduler: str | None, workers: int, retries: int,
             retry_errors: bool, progress: bool) -> None:
-    """Compute every point of SWEEP_FILE missing from the store --out, then combine them."""
+    """Compute every point of SWEEP_FILE missing from the store --out, then combine them.
+
+    SWEEP_FILE is a sweep TOML file or the packaged sweep ``sweep-flapping``.
+    """
     from rotorrandom.commands._common import user_errors
     from rotorrandom.sweep import load_sweep, run_sweep
 

@@ -1,31 +1,19 @@
-"""A sweep definition: a TOML file read and validated with :mod:`rotorrandom.cases`.
+"""A sweep definition: a sweep file validated, and its points.
 
-Example (``rotorrandom/data/sweep_flapping.toml``)::
-
-    [sweep]
-    model = "flapping"            # a registered model (rotorrandom.sweep.models)
-    description = "..."
-    imports = []                  # modules to import that register more models
-
-    [grid]                        # each key a list; the sweep is their Cartesian product
-    lock_number = [4.0, 8.0]
-    advance_ratio = [0.0, 0.3]
-    method = ["harmonic", "variance"]
-
-    [fixed]                       # the same for every point
-    bandwidth = 0.5
-
-``imports`` is a plugin mechanism: each name is an installed Python module
-(looked up on ``sys.path``, never a file path), imported so that its
-``@register_model`` functions become available. Importing runs that module's
-code, so run sweep files with ``imports`` only from sources you trust; the file
-itself is only ever parsed as TOML (no pickle, no eval).
+The file's schema is :class:`rotorrandom.cases.sweep.SweepFile` (``[sweep]``,
+``[grid]``, ``[fixed]``; see there). ``imports`` is a plugin mechanism: each
+name is an installed Python module (looked up on ``sys.path``, never a file
+path), imported so that its ``@register_model`` functions become available.
+Importing runs that module's code, so run sweep files with ``imports`` only from
+sources you trust; the file itself is only ever parsed as TOML (no pickle, no
+eval).
 
 Every point (grid values plus fixed values) is validated against the model's
 parameter schema before anything runs, so a typo fails at once with the key,
-the value and what is allowed. A point is identified by :func:`point_key`, a
-stable hash of the model name and its validated parameters (defaults filled
-in), which names its file in the results store.
+the value and what is allowed; two values of an axis that validate to the same
+value (``lock_number = [4, 4.0]``) are refused. A point is identified by
+:func:`point_key`, a stable hash of the model name and its validated parameters
+(defaults filled in), which names its file in the results store.
 """
 
 from __future__ import annotations
@@ -37,50 +25,12 @@ import os
 from dataclasses import dataclass
 from typing import Any
 
-from pydantic import Field, field_validator, model_validator
-
-from rotorrandom.cases import CaseModel, read_toml, validate
+from rotorrandom.cases.base import read_toml, resolve_case, validate
+from rotorrandom.cases.sweep import Scalar, SweepFile
 from rotorrandom.errors import CaseError, InputError
 from rotorrandom.sweep.models import get_model, import_plugins
 
-__all__ = ["SweepDefinition", "SweepFile", "SweepPoint", "load_sweep", "point_key"]
-
-Scalar = bool | int | float | str
-
-
-class SweepSection(CaseModel):
-    """The ``[sweep]`` table."""
-
-    model: str
-    description: str = ""
-    imports: list[str] = Field(default_factory=list)
-
-
-class SweepFile(CaseModel):
-    """A whole sweep file: ``[sweep]``, ``[grid]`` and ``[fixed]``."""
-
-    sweep: SweepSection
-    grid: dict[str, list[Scalar]]
-    fixed: dict[str, Scalar] = Field(default_factory=dict)
-
-    @field_validator("grid")
-    @classmethod
-    def _non_empty_axes(cls, grid: dict[str, list[Scalar]]) -> dict[str, list[Scalar]]:
-        if not grid:
-            raise ValueError("at least one grid axis is needed")
-        for key, values in grid.items():
-            if not values:
-                raise ValueError(f"axis {key!r} has no values")
-            if len(set(map(repr, values))) != len(values):
-                raise ValueError(f"axis {key!r} repeats a value: {values!r}")
-        return grid
-
-    @model_validator(mode="after")
-    def _disjoint(self) -> SweepFile:
-        both = sorted(set(self.grid) & set(self.fixed))
-        if both:
-            raise ValueError(f"keys in both [grid] and [fixed]: {', '.join(both)}")
-        return self
+__all__ = ["SweepDefinition", "SweepPoint", "load_sweep", "point_key"]
 
 
 def point_key(model: str, parameters: dict[str, Any]) -> str:
@@ -164,28 +114,56 @@ class SweepDefinition:
             raise CaseError(f"{source}: {exc}") from None
         axes = list(definition.grid)
         points = []
-        for values in itertools.product(*(definition.grid[a] for a in axes)):
-            coordinates = dict(zip(axes, values, strict=True))
+        validated: dict[str, dict[int, str]] = {a: {} for a in axes}
+        for where in itertools.product(*(range(len(definition.grid[a])) for a in axes)):
+            coordinates = {a: definition.grid[a][i] for a, i in zip(axes, where, strict=True)}
             label = ", ".join(f"{k}={v!r}" for k, v in coordinates.items())
             params = validate(
                 model.parameters,
                 {**definition.fixed, **coordinates},
                 source=f"{source} (point {label})",
             ).model_dump(mode="json")
+            for a, i in zip(axes, where, strict=True):
+                validated[a][i] = json.dumps(params.get(a, coordinates[a]), sort_keys=True)
             points.append(SweepPoint(point_key(model.name, params), coordinates, params))
+        _refuse_repeated_values(definition, validated, source)
         return cls(definition, tuple(points))
 
 
+def _refuse_repeated_values(
+    definition: SweepFile, validated: dict[str, dict[int, str]], source: str
+) -> None:
+    """CaseError naming ``grid.<axis>`` where two values validate to the same one."""
+    problems = []
+    for axis, values in validated.items():
+        seen: dict[str, int] = {}
+        for i in sorted(values):
+            first = seen.setdefault(values[i], i)
+            if first != i:
+                raw = definition.grid[axis]
+                problems.append(
+                    f"grid.{axis} = {raw!r}: repeats a value ({raw[first]!r} and {raw[i]!r} "
+                    f"are both {values[i]} after validation)"
+                )
+    if problems:
+        noun = "problem" if len(problems) == 1 else "problems"
+        raise CaseError(
+            f"{source}: {len(problems)} {noun}\n" + "\n".join(f"  - {p}" for p in problems)
+        )
+
+
 def load_sweep(path: str | os.PathLike[str]) -> SweepDefinition:
-    """Read and validate a sweep TOML file.
+    """Read and validate a sweep TOML file, or the packaged sweep of that name.
 
     Parameters
     ----------
-    path : path-like
-        The sweep file.
+    path : path-like or str
+        The sweep file, or a packaged case name (``"sweep-flapping"``,
+        :func:`rotorrandom.cases.base.resolve_case`).
 
     Returns
     -------
     SweepDefinition
     """
+    path = resolve_case(path)
     return SweepDefinition.from_dict(read_toml(path), source=str(path))

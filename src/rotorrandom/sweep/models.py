@@ -20,18 +20,20 @@ import difflib
 import importlib
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import xarray as xr
-from pydantic import Field
 
-from rotorrandom.cases import CaseModel
+from rotorrandom.cases.base import CaseModel
+from rotorrandom.cases.sweep import FlappingPoint
 from rotorrandom.errors import InputError
+from rotorrandom.flapping import flapping_psd, flapping_variance
+from rotorrandom.options import SolutionRoute
+from rotorrandom.simulation import simulate
 
 __all__ = [
     "MODELS",
-    "FlappingPoint",
     "SweepModel",
     "ensemble_client",
     "get_model",
@@ -145,26 +147,6 @@ def ensemble_client() -> Iterator[Any]:
 
 
 # ----------------------------------------------------------------------------- flapping
-FlappingSweepMethod = Literal["harmonic", "constant", "report", "simulation", "variance"]
-
-
-class FlappingPoint(CaseModel):
-    """One point of a flapping sweep (eq. 3.1.1 with a first-order input spectrum)."""
-
-    lock_number: float = Field(gt=0)
-    advance_ratio: float = Field(ge=0)
-    bandwidth: float = Field(gt=0, description="first-order input bandwidth b [per rev]")
-    intensity: float = Field(default=1.0, gt=0, description="S_alpha(0) [rad^2 per (per rev)]")
-    method: FlappingSweepMethod = "harmonic"
-    omega_max: float = Field(default=3.0, gt=0)
-    omega_points: int = Field(default=61, ge=2)
-    realizations: int = Field(default=200, ge=2)
-    revolutions: int = Field(default=400, ge=1)
-    steps_per_rev: int = Field(default=64, ge=4)
-    seed: int = Field(default=0, ge=0)
-    realization_block: int = Field(default=128, ge=1, description="realisations per task")
-
-
 @register_model("flapping", FlappingPoint)
 def flapping_point(params: FlappingPoint) -> xr.Dataset:
     """Flapping PSD and variance at one point (rotorrandom.flapping, eq. 3.1.1).
@@ -178,22 +160,17 @@ def flapping_point(params: FlappingPoint) -> xr.Dataset:
         trapezoidal integral of the PSD over the grid ``[-omega_max, omega_max]``
         (a truncated integral, recorded in attrs).
     """
-    from rotorrandom.flapping import FlappingEquation, flapping_psd, flapping_variance
-    from rotorrandom.spectra import FirstOrder
-
-    equation = FlappingEquation.from_rotor(params.lock_number, params.advance_ratio)
-    spectrum = FirstOrder(bandwidth=params.bandwidth, intensity=params.intensity)
+    equation, spectrum = params.build()
     if params.method == "variance":
         result = flapping_variance(equation, spectrum, "harmonic")
+        route: SolutionRoute = "periodic-lyapunov"
         return xr.Dataset(
-            {"variance": ((), float(result.mean), {"units": "rad^2", "method": "lyapunov"})}
+            {"variance": ((), float(result.mean), {"units": "rad^2", "method": route})}
         )
     omega = np.linspace(0.0, params.omega_max, params.omega_points)
     units = {"sides": "two", "frequency_unit": "per rev", "units": "rad^2 per (rad/rev)"}
     if params.method == "simulation":
         # one ensemble gives both the PSD and the variance with its standard error
-        from rotorrandom.simulation import simulate
-
         with ensemble_client() as client:
             result = simulate(
                 equation.to_periodic_system(),
