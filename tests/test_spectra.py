@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -498,6 +499,47 @@ def test_cli_spectrum_writes_outputs(tmp_path):
     bad = CliRunner().invoke(main, ["spectrum", "--out", str(tmp_path), "--airspeed", "-1"])
     assert bad.exit_code != 0
     assert "airspeed" in bad.output
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "message"),
+    [
+        ("--sigma", "0", r"sigma = 0\.0: allowed is a finite number > 0"),
+        ("--scale-length", "-1", r"scale_length = -1\.0: allowed is a finite number > 0"),
+        ("--rotor-speed", "0", r"rotor_speed = 0\.0: allowed is a finite number > 0"),
+        ("--max-frequency", "inf", r"max_frequency = inf: allowed is a finite number > 0"),
+    ],
+)
+def test_cli_spectrum_refuses_bad_options_and_writes_nothing(tmp_path, option, value, message):
+    # the gust's keys are checked by the [gust] schema (GustCase), the study's own by
+    # the same phrasing; exit status 1 and no output folder
+    from click.testing import CliRunner
+
+    from rotorrandom.cli import main
+
+    out = tmp_path / "out"
+    bad = CliRunner().invoke(main, ["spectrum", "--out", str(out), option, value])
+    assert bad.exit_code == 1, bad.output
+    assert re.search(message, bad.output), bad.output
+    assert not out.exists()
+
+
+def test_spectrum_study_first_order_is_the_gust_case_spectrum_per_rev():
+    # first-order bandwidth is per rev (GustCase.bandwidth_per_rev): in azimuth frequency
+    # the study's spectrum is FirstOrder(b) per rev with variance sigma^2, for any Omega
+    from rotorrandom.cases.gust import GustCase
+    from rotorrandom.studies.spectrum import spectrum_study
+
+    gust = GustCase(spectrum="first-order", sigma=2.0, bandwidth_per_rev=0.5)
+    per_rev = FirstOrder(0.5, intensity=4.0 / (np.pi * 0.5))
+    for rotor_speed in (1.0, 30.0):
+        ds = spectrum_study(gust, rotor_speed, cutoff=4.0, order=4, max_frequency=10.0)
+        np.testing.assert_allclose(ds["psd"].values, per_rev(ds["omega"].values), rtol=1e-13)
+        np.testing.assert_allclose(ds["filter_psd"].values, ds["psd"].values, rtol=1e-12)
+        assert float(ds["variance"]) == pytest.approx(4.0, rel=1e-13)
+        assert float(ds["m2_band_limited"]) == pytest.approx(per_rev.moment(2, cutoff=4.0),
+                                                             rel=1e-12)
+        assert "filter_order" not in ds.attrs
 
 
 # ------------------------------------------------------------------ properties

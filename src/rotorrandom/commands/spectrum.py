@@ -2,48 +2,35 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import click
 
+from rotorrandom.commands._common import out_option, user_errors
+from rotorrandom.options import GustComponent, GustSpectrum, choices
+
 __all__ = ["command"]
 
-MODELS = ("dryden", "von-karman", "first-order")
-
-
-def _build(
-    model: str,
-    sigma: float,
-    scale_length: float,
-    airspeed: float,
-    rotor_speed: float,
-    bandwidth: float,
-    component: str,
-):
-    from rotorrandom import spectra
-
-    if model == "first-order":
-        base = spectra.FirstOrder(bandwidth, intensity=sigma**2 / (math.pi * bandwidth))
-        return base, base
-    cls = spectra.Dryden if model == "dryden" else spectra.VonKarman
-    gust = cls(sigma, scale_length, airspeed, component=component)
-    return gust, gust.to_azimuth(rotor_speed)
+#: Statistics printed, in order (all of :func:`rotorrandom.spectra.statistics` but m1, m4).
+PRINTED = (
+    "variance",
+    "rms",
+    "m2",
+    "zero_crossing_rate",
+    "peak_rate",
+    "vanmarcke_q",
+    "cartwright_epsilon",
+)
 
 
 @click.command("spectrum")
+@out_option()
 @click.option(
-    "--out",
-    "out",
-    type=click.Path(file_okay=False, path_type=Path),
-    default="out",
-    show_default=True,
-    help="Folder for the PNG and NetCDF files.",
+    "--model", type=click.Choice(choices(GustSpectrum)), default="dryden", show_default=True
 )
-@click.option("--model", type=click.Choice(MODELS), default="dryden", show_default=True)
 @click.option(
     "--component",
-    type=click.Choice(("vertical", "longitudinal")),
+    type=click.Choice(choices(GustComponent)),
     default="vertical",
     show_default=True,
     help="Gust component (Dryden and von Karman).",
@@ -112,73 +99,38 @@ def command(
     max_frequency: float,
 ) -> None:
     """Evaluate a gust spectrum in azimuth frequency; print its statistics; write PNG and NetCDF."""
-    import numpy as np
-    import xarray as xr
-
-    from rotorrandom import spectra
-    from rotorrandom.errors import InputError
+    from rotorrandom.cases.base import validate
+    from rotorrandom.cases.gust import GustCase
     from rotorrandom.plotting.spectrum import spectrum_figure
-    from rotorrandom.results import atomic_path, save_dataset
+    from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.studies.spectrum import spectrum_study
 
-    try:
-        gust, azimuth = _build(
-            model, sigma, scale_length, airspeed, rotor_speed, bandwidth, component
-        )
-        if not (math.isfinite(max_frequency) and max_frequency > 0):
-            raise InputError(f"max_frequency={max_frequency!r} must be positive")
-        nu = np.concatenate([[0.0], np.logspace(-3, math.log10(max_frequency), 400)])
-        full = spectra.statistics(azimuth)
-        band = spectra.statistics(azimuth, cutoff=cutoff)
-        filt = azimuth.shaping_filter(order) if model == "von-karman" else azimuth.shaping_filter()
-    except InputError as exc:
-        raise click.ClickException(str(exc)) from exc
+    options = {"spectrum": model, "component": component, "sigma": sigma,
+               "scale_length": scale_length, "airspeed": airspeed,
+               "bandwidth_per_rev": bandwidth}
+    with user_errors():
+        gust = validate(GustCase, options, source="spectrum options")
+        ds = spectrum_study(gust, rotor_speed, cutoff, order, max_frequency)
 
-    click.echo(
-        f"{gust!r} in azimuth frequency (Omega = {rotor_speed:g} rad/s)"
-        if model != "first-order"
-        else repr(gust)
-    )
+    click.echo(f"{ds.attrs['gust_spectrum']} in azimuth frequency (Omega = {rotor_speed:g} rad/s)")
     click.echo("two-sided in omega [per rev]; rates per rad of azimuth (x 2 pi per rev)")
     click.echo(f"{'statistic':<22}{'all frequencies':>18}{f'|nu| <= {cutoff:g}':>18}")
-    for name in (
-        "variance",
-        "rms",
-        "m2",
-        "zero_crossing_rate",
-        "peak_rate",
-        "vanmarcke_q",
-        "cartwright_epsilon",
-    ):
-        click.echo(f"{name:<22}{float(full[name]):>18.6g}{float(band[name]):>18.6g}")
-    if model == "von-karman":
-        err = gust.approximation_error(order)
+    for name in PRINTED:
+        full, band = float(ds[name]), float(ds[f"{name}_band_limited"])
+        click.echo(f"{name:<22}{full:>18.6g}{band:>18.6g}")
+    if "filter_order" in ds.attrs:
+        lo, hi = ds.attrs["filter_error_band"]
         click.echo(
-            f"rational filter of order {order}: max PSD error "
-            f"{100 * err['max_relative_psd_error']:.2f} % over L w/V in {err['band']}"
+            f"rational filter of order {ds.attrs['filter_order']}: max PSD error "
+            f"{100 * ds.attrs['filter_max_relative_psd_error']:.2f} % over L w/V in {(lo, hi)}"
         )
 
-    da = azimuth.to_dataarray(nu)
-    ds = xr.Dataset({"psd": da, "filter_psd": ("omega", filt.psd(nu), da.attrs)})
-    for name in full.data_vars:
-        ds[name] = full[name]
-        ds[f"{name}_band_limited"] = band[name]
-    ds.attrs = {
-        **da.attrs,
-        "model": model,
-        "component": component,
-        "rotor_speed": rotor_speed,
-        "cutoff": cutoff,
-        "airspeed": airspeed,
-        "scale_length": scale_length,
-        "sigma": sigma,
-    }
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "spectrum.nc")
     fig = spectrum_figure(
-        [da, ds["filter_psd"]],
+        [ds["psd"], ds["filter_psd"]],
         labels=[model, "shaping filter"],
         title=f"{model} gust spectrum in azimuth frequency",
     )
-    with atomic_path(out / "spectrum.png") as tmp:
-        fig.savefig(tmp, format="png", dpi=120)
+    save_figure(fig, out / "spectrum.png")
     click.echo(f"wrote spectrum.nc, spectrum.png to {out}")
