@@ -24,3 +24,23 @@ def test_figure2_command_writes_files_and_table(tmp_path):
     # table, and panels c, d (a1 = a2 = 0.8) show the report method's negative PSD values
     np.testing.assert_array_equal(ds["variance_error"].sel({"method": "harmonic"}), 0.0)
     assert (ds["negative_values"].sel(panel=["c", "d"]) > 0).all()
+
+
+def test_figure2_refuses_a_lock_number_beyond_its_limit_before_any_panel(tmp_path, monkeypatch):
+    # --lock-number is checked by LOCK_NUMBER while the options are parsed: no panel is
+    # computed (the study would fail this test if called), exit 1, no output folder
+    import rotorrandom.flapping.figure2 as study
+    from rotorrandom.flapping.equation import LOCK_NUMBER
+
+    def not_called(*args, **kwargs):
+        raise AssertionError("a panel was computed")
+
+    monkeypatch.setattr(study, "figure2_dataset", not_called)
+    monkeypatch.setattr(study, "advance_ratio_sweep", not_called)
+    out = tmp_path / "out"
+    for value in ("inf", "nan", "0", "1e300"):
+        result = CliRunner().invoke(main, ["figure2", "--out", str(out), "--lock-number", value])
+        assert result.exit_code == 1, result.output
+        assert "--lock-number: lock_number = " in result.output
+        assert LOCK_NUMBER.allowed in result.output
+        assert not out.exists()

@@ -268,8 +268,10 @@ def test_input_spectrum_must_be_a_per_rev_spectrum():
     eq = FlappingEquation.from_rotor(4, 0.3)
     with pytest.raises(InputError, match=r"frequency_unit = 'rad/s'.*to_azimuth"):
         flapping_variance(eq, Dryden(sigma=1.0, scale_length=300.0, airspeed=50.0))
-    with pytest.raises(InputError, match=r"must be a rotorrandom\.spectra\.Spectrum"):
+    with pytest.raises(InputError, match=r"allowed is a rotorrandom\.spectra\.Spectrum"):
         flapping_psd(eq, lambda w: 1.0 / (1 + w**2), [0.0])
+    with pytest.raises(InputError, match=r"omega = \['x'\]: allowed is a non-empty 1-D array"):
+        flapping_psd(eq, SPECTRUM, ["x"])
 
 
 def test_angle_of_attack_spectrum_scales_gust_variance_by_eq_3_1_2():

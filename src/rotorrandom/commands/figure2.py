@@ -11,6 +11,22 @@ from rotorrandom.commands._common import echo_written, out_option, user_errors
 __all__ = ["command"]
 
 
+def _lock_number(ctx: click.Context, param: click.Parameter, value: float) -> float:
+    """``--lock-number`` checked by LOCK_NUMBER (the flapping equation's rule), before any work."""
+    from rotorrandom.flapping.equation import LOCK_NUMBER
+
+    with user_errors(f"--{param.name.replace('_', '-')}: "):
+        return LOCK_NUMBER.check(value)
+
+
+def _bandwidth(ctx: click.Context, param: click.Parameter, value: float) -> float:
+    """``--bandwidth`` checked by BANDWIDTH (the first-order spectrum's rule)."""
+    from rotorrandom.spectra.models import BANDWIDTH
+
+    with user_errors(f"--{param.name}: "):
+        return BANDWIDTH.check(value)
+
+
 def _at(da, method: str) -> float:
     """Value of a per-method DataArray (``.sel(method=...)`` would mean the lookup mode)."""
     return float(da.sel({"method": method}))
@@ -50,10 +66,10 @@ def _print_sweep(sweep, echo) -> None:
               help="Add Monte Carlo points with their confidence band.")
 @click.option("--realizations", type=click.IntRange(min=2), default=200, show_default=True)
 @click.option("--revolutions", type=click.IntRange(min=16), default=400, show_default=True)
-@click.option("--lock-number", type=click.FloatRange(min=0, min_open=True), default=4.0,
-              show_default=True, help="Lock number of the advance-ratio sweep.")
-@click.option("--bandwidth", type=click.FloatRange(min=0, min_open=True), default=0.5,
-              show_default=True, help="Input spectrum bandwidth b [per rev] of the sweep.")
+@click.option("--lock-number", type=float, default=4.0, show_default=True, callback=_lock_number,
+              help="Lock number of the advance-ratio sweep.")
+@click.option("--bandwidth", type=float, default=0.5, show_default=True, callback=_bandwidth,
+              help="Input spectrum bandwidth b [per rev] of the sweep.")
 @click.option("--sweep-points", type=click.IntRange(min=2), default=25, show_default=True,
               help="Advance ratios in the sweep, from 0 to 0.98 of the stability boundary.")
 @click.option("--seed", type=int, default=1967, show_default=True)
@@ -68,7 +84,6 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
     def progress(msg: str) -> None:
         click.echo(f"  {msg}", err=True)
 
-    out.mkdir(parents=True, exist_ok=True)
     with user_errors():
         ds = figure2_dataset(simulation=simulation, realizations=realizations,
                              revolutions=revolutions, rng=seed, progress=progress)
@@ -76,6 +91,7 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
         sweep = advance_ratio_sweep(lock_number, FirstOrder(bandwidth=bandwidth),
                                     points=sweep_points, progress=progress)
     _print_sweep(sweep, click.echo)
+    out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "figure2.nc")
     save_dataset(sweep, out / "advance_ratio_sweep.nc")
     save_figure(plots.figure2(ds), out / "figure2.png")

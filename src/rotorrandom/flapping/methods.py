@@ -43,7 +43,7 @@ __all__ = [
 def _check_equation(equation) -> FlappingEquation:
     if not isinstance(equation, FlappingEquation):
         raise InputError(
-            f"equation = {equation!r}: must be a rotorrandom.FlappingEquation "
+            f"equation = {equation!r}: allowed is a rotorrandom.FlappingEquation "
             "(see FlappingEquation.from_rotor)"
         )
     return equation
@@ -58,7 +58,7 @@ def _check_spectrum(spectrum):
     """The input spectrum must be a Spectrum in azimuth (per-rev) frequency."""
     if not isinstance(spectrum, Spectrum):
         raise InputError(
-            f"alpha_spectrum = {spectrum!r}: must be a rotorrandom.spectra.Spectrum "
+            f"alpha_spectrum = {spectrum!r}: allowed is a rotorrandom.spectra.Spectrum "
             "(e.g. FirstOrder, Tabulated)"
         )
     if spectrum.frequency_unit != "per rev":
@@ -71,10 +71,15 @@ def _check_spectrum(spectrum):
 
 
 def _check_omega(omega) -> np.ndarray:
-    omega = np.asarray(omega, dtype=float)
-    if omega.ndim != 1 or omega.size == 0 or not np.all(np.isfinite(omega)):
-        raise InputError("omega: must be a non-empty 1-D array of finite frequencies [per rev]")
-    return omega
+    try:
+        values = np.asarray(omega, dtype=float)
+    except (TypeError, ValueError):
+        values = np.array([np.nan])
+    if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)):
+        raise InputError(
+            f"omega = {omega!r}: allowed is a non-empty 1-D array of finite frequencies [per rev]"
+        )
+    return values
 
 
 def modulated_input(equation: FlappingEquation, alpha_spectrum):

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+from distributed import get_worker, worker_client
 
 from rotorrandom.cases.base import CaseModel
 from rotorrandom.cases.sweep import FlappingPoint
@@ -132,14 +133,11 @@ def ensemble_client() -> Iterator[Any]:
     Yields
     ------
     distributed.Client or None
-        The worker client inside a dask task; None outside one or without
-        ``distributed``.
+        The worker client inside a dask task; None outside one.
     """
     try:
-        from distributed import get_worker, worker_client
-
         get_worker()
-    except (ImportError, ValueError):
+    except ValueError:
         yield None
         return
     with worker_client() as client:

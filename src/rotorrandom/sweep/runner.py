@@ -30,9 +30,13 @@ import os
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+import dask
 import xarray as xr
+from distributed import Client, LocalCluster, as_completed
+from tqdm.auto import tqdm
 
 from rotorrandom.errors import InputError
+from rotorrandom.quantities import check_integer
 from rotorrandom.sweep.grid import SweepDefinition
 from rotorrandom.sweep.models import get_model, import_plugins
 from rotorrandom.sweep.store import SweepStore, error_dataset
@@ -85,15 +89,12 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
     ------
     distributed.Client
     """
-    import dask
-    from distributed import Client, LocalCluster
-
     if scheduler is not None:
         with Client(scheduler) as client:
             yield client
         return
     if workers < 1:
-        raise InputError(f"workers = {workers!r}: a LocalCluster needs at least 1 worker")
+        raise InputError(f"workers = {workers!r}: allowed is an integer >= 1 for a LocalCluster")
     with (
         # worker-saturation 1.0: a worker holds only the task it runs, so when it dies
         # no innocent queued task is counted as having been on it (allowed-failures)
@@ -161,11 +162,8 @@ def run_sweep(
     -------
     SweepRun
     """
-    if not (isinstance(workers, int) and workers >= 0):
-        raise InputError(f"workers = {workers!r}: allowed is an int >= 0 (0: no dask)")
-    if not (isinstance(retries, int) and retries >= 0):
-        raise InputError(f"retries = {retries!r}: allowed is an int >= 0")
-    from tqdm.auto import tqdm
+    workers = check_integer("workers", workers, minimum=0)
+    retries = check_integer("retries", retries, minimum=0)
 
     store = SweepStore(out)
     store.prepare(sweep)
@@ -199,8 +197,6 @@ def run_sweep(
 
 
 def _run_on_dask(client, sweep, todo, retries, record) -> None:
-    from distributed import as_completed
-
     def submit(point, key):
         return client.submit(
             compute_point,
