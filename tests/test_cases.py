@@ -1,5 +1,7 @@
 """Case-file validation: unknown keys with suggestions, types and ranges named."""
 
+import re
+
 import pytest
 from pydantic import Field
 
@@ -49,3 +51,23 @@ def test_bad_toml_and_missing_file(tmp_path):
     path.write_text("[rotor\n")
     with pytest.raises(CaseError, match="not valid TOML"):
         load_case(path, Case)
+
+
+def test_flapping_point_schema_uses_the_rotor_quantities_and_builds_eq_3_1_1():
+    from rotorrandom.cases.sweep import FlappingPoint
+    from rotorrandom.flapping import FlappingEquation
+
+    point = validate(FlappingPoint, {"lock_number": 4, "advance_ratio": 0.3, "bandwidth": 0.5})
+    equation, spectrum = point.build()
+    assert equation == FlappingEquation.from_rotor(4, 0.3)
+    assert (spectrum.bandwidth, spectrum.intensity) == (0.5, 1.0)
+    assert spectrum.frequency_unit == "per rev"
+    # strict: a bool, a string, a list are not a Lock number; the limit is LOCK_NUMBER's
+    for bad in (True, "4", [4.0]):
+        with pytest.raises(CaseError, match=re.escape(f"lock_number = {bad!r}: ")):
+            validate(FlappingPoint, {"lock_number": bad, "advance_ratio": 0.3, "bandwidth": 0.5})
+    with pytest.raises(CaseError, match=r"advance_ratio = 11: allowed is a finite number in \["):
+        validate(FlappingPoint, {"lock_number": 4, "advance_ratio": 11, "bandwidth": 0.5})
+    with pytest.raises(CaseError, match=r"method = 'lyapunov'"):
+        validate(FlappingPoint, {"lock_number": 4, "advance_ratio": 0.3, "bandwidth": 0.5,
+                                 "method": "lyapunov"})

@@ -338,3 +338,21 @@ def test_flapping_model_points(tmp_path):
     stored = load_dataset(tmp_path / "flap" / "points" / f"{lyapunov.key}.nc")
     assert stored["variance"].attrs["method"] == "periodic-lyapunov"
     shutil.rmtree(tmp_path / "flap")
+
+
+def test_sweep_command_takes_the_packaged_sweep_by_name(tmp_path):
+    # the name resolves and the 80 points validate; a store of another sweep is refused
+    # before anything is computed (exit 1)
+    from click.testing import CliRunner
+
+    from rotorrandom.cli import main
+
+    out = tmp_path / "store"
+    (out / "points").mkdir(parents=True)
+    (out / "sweep.json").write_text("{}")
+    result = CliRunner().invoke(main, ["sweep", "sweep-flapping", "--out", str(out),
+                                       "--workers", "0", "--no-progress"])
+    assert result.exit_code == 1, result.output
+    assert "sweep: 80 points of model 'flapping'" in result.output
+    assert "holds a different sweep" in result.output
+    assert list((out / "points").iterdir()) == []

@@ -1,6 +1,6 @@
 """Parameter sweeps and distributed ensembles on dask.distributed, with a resumable store.
 
-- :mod:`rotorrandom.sweep.grid`: a sweep file (schema :mod:`rotorrandom.cases.sweep`) and its points.
+- :mod:`rotorrandom.sweep.grid`: a sweep file and its points (schema: ``cases.sweep``).
 - :mod:`rotorrandom.sweep.models`: the model registry (``"flapping"`` built in).
 - :mod:`rotorrandom.sweep.store`: one atomic NetCDF file per point, resume, combine.
 - :mod:`rotorrandom.sweep.runner`: the dask runner (``rotorrandom sweep``).
