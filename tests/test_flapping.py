@@ -58,10 +58,31 @@ def test_bad_rotor_input_is_refused_and_high_mu_warns():
         FlappingEquation.from_rotor(4, -0.1)
     with pytest.raises(InputError, match="lock_number = nan"):
         FlappingEquation.from_rotor(float("nan"), 0.1)
-    with pytest.warns(RotorRandomWarning, match="beyond 0.3"):
+    with pytest.warns(RotorRandomWarning, match=r"eq\. 3\.1\.1: advance_ratio = 0\.45 is beyond"):
         FlappingEquation.from_rotor(4, 0.45)
-    with pytest.raises(InputError, match="method = 'exact'"):
+    with pytest.raises(InputError, match="method = 'exact': allowed values are"):
         flapping_psd(FlappingEquation.from_rotor(4, 0.1), SPECTRUM, [0.0], method="exact")
+
+
+def test_rotor_limits_are_the_one_quantity_rule():
+    # the Lock number and advance ratio limits are LOCK_NUMBER and ADVANCE_RATIO, the
+    # rules the case schemas use too; beyond them nothing is computed
+    from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER
+
+    with pytest.raises(InputError, match=r"lock_number = 1e\+300: allowed is") as info:
+        FlappingEquation.from_rotor(1e300, 0.3)
+    assert LOCK_NUMBER.allowed in str(info.value)
+    with pytest.raises(InputError, match=r"advance_ratio = 11: allowed is") as info:
+        FlappingEquation.from_rotor(4, 11)
+    assert ADVANCE_RATIO.allowed in str(info.value)
+    with pytest.raises(InputError, match="lock_number = True"):
+        FlappingEquation.from_rotor(True, 0.3)
+    # at the limits themselves the equation is built (the warning is eq. 3.1.1's validity)
+    with pytest.warns(RotorRandomWarning, match="eq. 3.1.1"):
+        eq = FlappingEquation.from_rotor(LOCK_NUMBER.maximum, ADVANCE_RATIO.maximum)
+    assert eq.c1 == LOCK_NUMBER.maximum / 8
+    with pytest.raises(InputError, match="panel = 'e': allowed values are 'a', 'b', 'c', 'd'"):
+        figure2_equation("e")
 
 
 def test_constant_coefficients_every_method_agrees():
@@ -247,8 +268,10 @@ def test_input_spectrum_must_be_a_per_rev_spectrum():
     eq = FlappingEquation.from_rotor(4, 0.3)
     with pytest.raises(InputError, match=r"frequency_unit = 'rad/s'.*to_azimuth"):
         flapping_variance(eq, Dryden(sigma=1.0, scale_length=300.0, airspeed=50.0))
-    with pytest.raises(InputError, match=r"must be a rotorrandom\.spectra\.Spectrum"):
+    with pytest.raises(InputError, match=r"allowed is a rotorrandom\.spectra\.Spectrum"):
         flapping_psd(eq, lambda w: 1.0 / (1 + w**2), [0.0])
+    with pytest.raises(InputError, match=r"omega = \['x'\]: allowed is a non-empty 1-D array"):
+        flapping_psd(eq, SPECTRUM, ["x"])
 
 
 def test_angle_of_attack_spectrum_scales_gust_variance_by_eq_3_1_2():
