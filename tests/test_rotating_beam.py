@@ -93,7 +93,7 @@ def test_static_uniform_load_closed_form():
 
 
 def test_bad_input_names_the_argument():
-    with pytest.raises(InputError, match="root='pinned'"):
+    with pytest.raises(InputError, match="root = 'pinned'"):
         rotating_beam_frequencies(1.0, 1.0, 1.0, 1.0, root="pinned")
     with pytest.raises(InputError, match="rotor_speed"):
         rotating_beam_frequencies(1.0, 1.0, 1.0, 0.0, root="hinged")

@@ -83,7 +83,7 @@ def test_sum_and_scaling():
     # polynomial spectral factorisation; measured ~1e-15, 1e-12 allowed for root finding
     np.testing.assert_allclose(f.psd(OMEGA), tot(OMEGA), rtol=1e-12)
     assert f.variance() == pytest.approx(tot.variance(), rel=1e-12)
-    with pytest.raises(InputError, match="factor=-1"):
+    with pytest.raises(InputError, match="factor = -1"):
         -1.0 * s1
     # a factor that changes the quantity (m/s over a speed -> rad) relabels it
     angle = ScaledSpectrum(FirstOrder(1.0, quantity_unit="m/s"), 0.01, quantity_unit="rad")
@@ -180,7 +180,7 @@ def test_tabulated_power_tail_moments_against_quadrature():
         ({"omega": [1, 0], "values": [1, 1]}, "increasing"),
         ({"omega": [0, 1], "values": [1, -1]}, ">= 0"),
         ({"omega": [-1, 0, 1], "values": [2, 1, 1]}, "even"),
-        ({"omega": [0, 1], "values": [1, 1], "tail": "cubic"}, "tail='cubic'"),
+        ({"omega": [0, 1], "values": [1, 1], "tail": "cubic"}, "tail = 'cubic'"),
         ({"omega": [0, 1], "values": [1, 1], "tail": "power", "tail_exponent": "a"}, "'a'"),
     ],
 )
@@ -190,13 +190,13 @@ def test_tabulated_bad_input(kwargs, match):
 
 
 def test_bad_model_parameters_name_the_argument():
-    with pytest.raises(InputError, match="bandwidth=-1"):
+    with pytest.raises(InputError, match="bandwidth = -1"):
         FirstOrder(-1.0)
-    with pytest.raises(InputError, match="frequency_unit='Hz'"):
+    with pytest.raises(InputError, match="frequency_unit = 'Hz'"):
         FirstOrder(1.0, frequency_unit="Hz")
     with pytest.raises(InputError, match="different frequency_unit"):
         FirstOrder(1.0) + FirstOrder(1.0, frequency_unit="rad/s")
-    with pytest.raises(InputError, match="airspeed=0"):
+    with pytest.raises(InputError, match="airspeed = 0"):
         VonKarman(1.0, 300.0, 0.0)
     with pytest.raises(InputError, match="spectrum must be a Spectrum; got str"):
         crossing_rate("FirstOrder", 1.0)
@@ -262,7 +262,7 @@ def test_von_karman_constant_and_variance():
     num = 2 * scipy.integrate.quad(v, 0, np.inf, epsrel=1e-12, limit=500)[0]
     assert num == pytest.approx(4.0, rel=1e-9)
     assert v.moment(2) == math.inf
-    with pytest.raises(InputError, match="order=9"):
+    with pytest.raises(InputError, match="order = 9"):
         v.shaping_filter(9)
 
 
@@ -598,7 +598,7 @@ def test_longitudinal_components_against_mil_f_8785c():
     err = v.approximation_error(4)
     assert err["max_relative_psd_error"] < 0.012  # measured 1.15 % at order 4
     assert v.shaping_filter(4).variance() == pytest.approx(sigma**2, rel=1e-10)
-    with pytest.raises(InputError, match="component='lateral'"):
+    with pytest.raises(InputError, match="component = 'lateral'"):
         Dryden(1.0, 1.0, 1.0, component="lateral")
 
 

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from rotorrandom.errors import InputError, RecordError
+from rotorrandom.quantities import check_number
 
 
 def _check_record(record: object, name: str = "record") -> np.ndarray:
@@ -59,10 +60,4 @@ def _check_rate(sample_rate: object, times: object, n: int) -> float:
         return 1.0 / step
     if sample_rate is None:
         raise InputError("sample_rate is required (samples per unit time) unless times are given")
-    try:
-        fs = float(sample_rate)
-    except (TypeError, ValueError):
-        raise InputError(f"sample_rate={sample_rate!r} must be a positive number") from None
-    if not (math.isfinite(fs) and fs > 0):
-        raise InputError(f"sample_rate={sample_rate!r} must be a finite positive number")
-    return fs
+    return check_number("sample_rate", sample_rate, minimum=0.0, minimum_open=True)

@@ -15,9 +15,13 @@ import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
-from rotorrandom.spectra._checks import _check_option, _positive
+from rotorrandom.options import check_option
+from rotorrandom.quantities import check_number
 
 __all__ = ["correlation"]
+
+Estimator = Literal["unbiased", "biased"]  # TODO(options): not in rotorrandom.options
+"""Normalisation of the correlation estimate: ``1/(N - |k|)`` or ``1/N``."""
 
 
 def correlation(
@@ -26,7 +30,7 @@ def correlation(
     sample_rate: float = 1.0,
     *,
     max_lag: float | None = None,
-    estimator: Literal["unbiased", "biased"] = "unbiased",
+    estimator: Estimator = "unbiased",
     remove_mean: bool = False,
 ) -> xr.DataArray:
     """Auto- or cross-correlation ``R_xy(tau) = E[x(t) y(t + tau)]`` by FFT (eq. 2.1.13).
@@ -60,7 +64,7 @@ def correlation(
     if xa.shape != ya.shape:
         raise RecordError(f"x and y must have the same shape; got {xa.shape} and {ya.shape}")
     fs = _check_rate(sample_rate, None, xa.shape[-1])
-    _check_option("estimator", estimator, ("unbiased", "biased"))
+    check_option("estimator", estimator, Estimator)
     if remove_mean:
         xa = xa - xa.mean(axis=-1, keepdims=True)
         ya = ya - ya.mean(axis=-1, keepdims=True)
@@ -68,9 +72,9 @@ def correlation(
     if max_lag is None:
         kmax = n - 1
     else:
-        kmax = math.floor(_positive("max_lag", max_lag, allow_zero=True) * fs + 1e-9)
+        kmax = math.floor(check_number("max_lag", max_lag, minimum=0.0) * fs + 1e-9)
     if not 0 <= kmax <= n - 1:
-        raise InputError(f"max_lag={max_lag!r} must be in [0, {(n - 1) / fs!r}] for this record")
+        raise InputError(f"max_lag = {max_lag!r}: allowed is a number in [0, {(n - 1) / fs!r}]")
     nfft = scipy.fft.next_fast_len(2 * n - 1, real=True)
     fx = scipy.fft.rfft(xa, nfft, axis=-1)
     fy = scipy.fft.rfft(ya, nfft, axis=-1)

@@ -55,9 +55,9 @@ def crossing_counts(
     try:
         a = np.asarray(levels, dtype=float).reshape(-1)
     except (TypeError, ValueError):
-        raise InputError(f"levels={levels!r} must be real numbers") from None
+        raise InputError(f"levels = {levels!r}: allowed is an array of real numbers") from None
     if not np.all(np.isfinite(a)):
-        raise InputError("levels must be finite")
+        raise InputError(f"levels = {levels!r}: allowed is an array of finite real numbers")
     x0, x1 = x[:, :-1].ravel(), x[:, 1:].ravel()
     rising = x0 < x1
     lo, hi = np.sort(x0[rising]), np.sort(x1[rising])

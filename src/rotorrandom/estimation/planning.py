@@ -12,9 +12,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from rotorrandom.errors import InputError
 from rotorrandom.estimation.spectral import _overlap_samples, _window, effective_averages
-from rotorrandom.spectra._checks import _positive
+from rotorrandom.quantities import check_number
 
 __all__ = ["RecordPlan", "plan_record"]
 
@@ -109,17 +108,20 @@ def plan_record(
     -------
     RecordPlan
     """
-    eps = _positive("random_error", random_error)
-    if not eps < 1.0:
-        raise InputError(f"random_error={random_error!r} must be in (0, 1)")
-    res = _positive("resolution", resolution)
+    eps = check_number(
+        "random_error", random_error, minimum=0.0, maximum=1.0, minimum_open=True, maximum_open=True
+    )
+    res = check_number("resolution", resolution, minimum=0.0, minimum_open=True)
     t_seg = 2.0 * math.pi / res
     if sample_rate is None:
         nper = 1024
     else:
-        nper = max(2, math.ceil(t_seg * _positive("sample_rate", sample_rate) - 1e-9))
+        fs = check_number("sample_rate", sample_rate, minimum=0.0, minimum_open=True)
+        nper = max(2, math.ceil(t_seg * fs - 1e-9))
     if peak_bandwidth is not None:
-        peak_bandwidth = _positive("peak_bandwidth", peak_bandwidth)
+        peak_bandwidth = check_number(
+            "peak_bandwidth", peak_bandwidth, minimum=0.0, minimum_open=True
+        )
     nover = _overlap_samples(nper, overlap)
     need = 1.0 / eps**2
     k = max(1, math.ceil(need))

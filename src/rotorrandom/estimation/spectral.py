@@ -18,7 +18,7 @@ averages); the cross-spectrum magnitude (eq. 9.32) and the coherence (eq. 9.73).
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.signal
@@ -27,12 +27,13 @@ import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
-from rotorrandom.spectra._checks import _FREQUENCY_UNITS, FrequencyUnit, _check_option, _positive
+from rotorrandom.options import FrequencyUnit, check_option
+from rotorrandom.quantities import check_integer, check_number
 
 __all__ = ["coherence", "csd", "effective_averages", "psd"]
 
-Detrend = Literal["constant", "linear", False]
-_DETRENDS: tuple[object, ...] = ("constant", "linear", False)
+Detrend = Literal["constant", "linear", False]  # TODO(options): not in rotorrandom.options
+"""Per-segment detrending of scipy.signal.welch (``False``: none)."""
 
 
 # ----------------------------------------------------------------------- Welch setup
@@ -40,12 +41,10 @@ def _segment_length(n: int, fs: float, resolution: float | None, segment_length:
     if resolution is not None and segment_length is not None:
         raise InputError("give resolution or segment_length, not both")
     if resolution is not None:
-        res = _positive("resolution", resolution)
+        res = check_number("resolution", resolution, minimum=0.0, minimum_open=True)
         nseg = math.ceil(2.0 * math.pi * fs / res - 1e-9)
     elif segment_length is not None:
-        nseg = int(segment_length)
-        if nseg != segment_length or nseg < 2:
-            raise InputError(f"segment_length={segment_length!r} must be an integer >= 2")
+        nseg = check_integer("segment_length", segment_length, minimum=2)
     else:
         nseg = 256  # scipy.signal.welch's default
     if nseg > n:
@@ -63,12 +62,7 @@ def _segment_length(n: int, fs: float, resolution: float | None, segment_length:
 
 
 def _overlap_samples(nseg: int, overlap: float) -> int:
-    try:
-        ov = float(overlap)
-    except (TypeError, ValueError):
-        ov = math.nan
-    if not 0.0 <= ov < 1.0:
-        raise InputError(f"overlap={overlap!r} must be a number in [0, 1)")
+    ov = check_number("overlap", overlap, minimum=0.0, maximum=1.0, maximum_open=True)
     return math.floor(ov * nseg)
 
 
@@ -78,7 +72,7 @@ def _window(window: object, length: int) -> np.ndarray:
         return scipy.signal.get_window(window, length)
     except (TypeError, ValueError) as exc:
         raise InputError(
-            f"window={window!r} is not a scipy.signal.get_window window ({exc})"
+            f"window = {window!r}: allowed is a scipy.signal.get_window window ({exc})"
         ) from None
 
 
@@ -110,9 +104,7 @@ def effective_averages(
     """
     w = _window(window, segment_length)
     step = segment_length - overlap_samples
-    k = int(n_segments)
-    if k != n_segments or k < 1:
-        raise InputError(f"n_segments={n_segments!r} must be an integer >= 1")
+    k = check_integer("n_segments", n_segments, minimum=1)
     total = 1.0
     energy = float(np.sum(w**2))
     for j in range(1, k):  # only lags with overlap contribute (a few terms)
@@ -170,9 +162,11 @@ def _attrs(
 
 
 def _check_detrend(detrend: object) -> object:
-    if detrend not in _DETRENDS:
+    # not options.check_option: it refuses every bool, and False is one of these words
+    allowed = get_args(Detrend)
+    if detrend is not False and not (isinstance(detrend, str) and detrend in allowed):
         raise InputError(
-            f"detrend={detrend!r} is not allowed; allowed: 'constant', 'linear', False"
+            f"detrend = {detrend!r}: allowed values are {', '.join(map(repr, allowed))}"
         )
     return detrend
 
@@ -240,7 +234,7 @@ def psd(
     x = _check_record(record)
     fs = _check_rate(sample_rate, times, x.shape[-1])
     _check_detrend(detrend)
-    _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
+    check_option("frequency_unit", frequency_unit, FrequencyUnit)
     setup = _welch_setup(x, fs, resolution, segment_length, overlap, window)
     f, g = scipy.signal.welch(
         x,
@@ -292,9 +286,10 @@ def _chi2_bounds(
     s: np.ndarray, dof: np.ndarray, confidence: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Chi-square bounds ``dof S / chi2(1 -+ alpha/2, dof)`` (Bendat & Piersol eq. 8.159)."""
-    if not 0.0 < float(confidence) < 1.0:
-        raise InputError(f"confidence={confidence!r} must be in (0, 1)")
-    alpha = 1.0 - float(confidence)
+    level = check_number(
+        "confidence", confidence, minimum=0.0, maximum=1.0, minimum_open=True, maximum_open=True
+    )
+    alpha = 1.0 - level
     lower = dof * s / scipy.stats.chi2.ppf(1.0 - alpha / 2.0, dof)
     upper = dof * s / scipy.stats.chi2.ppf(alpha / 2.0, dof)
     return lower, upper
@@ -351,7 +346,7 @@ def csd(
         raise RecordError(f"x and y must have the same shape; got {xa.shape} and {ya.shape}")
     fs = _check_rate(sample_rate, times, xa.shape[-1])
     _check_detrend(detrend)
-    _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
+    check_option("frequency_unit", frequency_unit, FrequencyUnit)
     setup = _welch_setup(xa, fs, resolution, segment_length, overlap, window)
     f, g = scipy.signal.csd(
         xa,

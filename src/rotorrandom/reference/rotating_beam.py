@@ -29,13 +29,14 @@ centrifugally stiffened beams", J. Appl. Mech. 49, 1982, 197-202.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
 
 import numpy as np
 import scipy.linalg as sla
 from numpy.polynomial import legendre as leg
 
 from rotorrandom.errors import InputError
+from rotorrandom.options import RootCondition, check_option
+from rotorrandom.quantities import check_integer, check_number
 
 __all__ = ["rotating_beam_frequencies", "rotating_beam_modes", "rotating_beam_static"]
 
@@ -45,9 +46,13 @@ Property = float | Callable[[np.ndarray], np.ndarray]
 def _as_function(name: str, value: Property) -> Callable[[np.ndarray], np.ndarray]:
     if callable(value):
         return value
-    if not (np.isfinite(value) and value > 0):
-        raise InputError(f"{name}={value!r} must be positive (or a callable of radius)")
-    return lambda x: np.full_like(np.asarray(x, dtype=float), float(value))
+    try:
+        constant = check_number(name, value, minimum=0.0, minimum_open=True)
+    except InputError:
+        raise InputError(
+            f"{name} = {value!r}: allowed is a finite number > 0 or a callable of radius"
+        ) from None
+    return lambda x: np.full_like(np.asarray(x, dtype=float), constant)
 
 
 def _basis(xi: np.ndarray, order: int, root: str) -> tuple[np.ndarray, ...]:
@@ -69,19 +74,19 @@ def _ritz_matrices(
     mass_per_length: Property,
     flap_stiffness: Property,
     rotor_speed: float,
-    root: Literal["cantilever", "hinged"],
+    root: RootCondition,
     hub_radius: float,
     order: int,
 ) -> dict[str, np.ndarray]:
     """Stiffness K, mass M and the basis at the quadrature nodes."""
-    if root not in ("cantilever", "hinged"):
-        raise InputError(f"root={root!r} is not allowed; use 'cantilever' or 'hinged'")
-    if not (isinstance(order, int) and order >= 4):
-        raise InputError(f"order={order!r} must be an integer >= 4")
-    if not length > 0:
-        raise InputError(f"length={length!r} must be positive")
-    if root == "hinged" and rotor_speed <= 0:
-        raise InputError("rotor_speed must be > 0 for root='hinged' (no static stiffness)")
+    check_option("root", root, RootCondition)
+    order = check_integer("order", order, minimum=4)
+    length = check_number("length", length, minimum=0.0, minimum_open=True)
+    if root == "hinged" and not rotor_speed > 0:
+        raise InputError(
+            f"rotor_speed = {rotor_speed!r}: allowed is a number > 0 for root = 'hinged' "
+            "(no static stiffness)"
+        )
     mu = _as_function("mass_per_length", mass_per_length)
     ei = _as_function("flap_stiffness", flap_stiffness)
     h = length / 2
@@ -106,7 +111,7 @@ def rotating_beam_frequencies(
     mass_per_length: Property,
     flap_stiffness: Property,
     rotor_speed: float,
-    root: Literal["cantilever", "hinged"] = "cantilever",
+    root: RootCondition = "cantilever",
     hub_radius: float = 0.0,
     order: int = 40,
 ) -> np.ndarray:
@@ -144,7 +149,7 @@ def rotating_beam_modes(
     flap_stiffness: Property,
     rotor_speed: float,
     radius: np.ndarray,
-    root: Literal["cantilever", "hinged"] = "cantilever",
+    root: RootCondition = "cantilever",
     hub_radius: float = 0.0,
     order: int = 40,
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -187,7 +192,7 @@ def rotating_beam_static(
     rotor_speed: float,
     load: Property,
     radius: np.ndarray,
-    root: Literal["cantilever", "hinged"] = "cantilever",
+    root: RootCondition = "cantilever",
     hub_radius: float = 0.0,
     order: int = 40,
 ) -> tuple[np.ndarray, np.ndarray]:

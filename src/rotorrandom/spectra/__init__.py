@@ -20,7 +20,7 @@ Examples
 True
 """
 
-from rotorrandom.spectra._checks import QUAD_RTOL, FrequencyUnit
+from rotorrandom.spectra._checks import QUAD_RTOL
 from rotorrandom.spectra.base import (
     AzimuthSpectrum,
     FilterSpectrum,
@@ -66,7 +66,6 @@ __all__ = [
     "Dryden",
     "FilterSpectrum",
     "FirstOrder",
-    "FrequencyUnit",
     "ModulatedSpectrum",
     "ResponseSpectrum",
     "ScaledSpectrum",

@@ -12,7 +12,8 @@ import scipy.integrate
 import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
-from rotorrandom.spectra._checks import QUAD_RTOL, _omega_array, _positive
+from rotorrandom.quantities import check_number
+from rotorrandom.spectra._checks import QUAD_RTOL, _omega_array
 from rotorrandom.spectra.filters import ShapingFilter, _spectral_factor
 
 
@@ -112,10 +113,8 @@ class Spectrum(ABC):
             ``(m_k, error)``: ``error`` is 0 for closed forms and divergent moments
             (``inf``), else twice the sum of ``scipy.integrate.quad``'s error estimates.
         """
-        k = _positive("order", order, allow_zero=True)
-        if cutoff is not None:
-            cutoff = _positive("cutoff", cutoff)
-        elif k >= self.decay - 1.0:
+        k, cutoff = _moment_arguments(order, cutoff)
+        if cutoff is None and k >= self.decay - 1.0:
             return math.inf, 0.0
         exact = self._exact_moment(k, cutoff)
         if exact is not None:
@@ -198,6 +197,14 @@ class Spectrum(ABC):
         Spectrum
         """
         return AzimuthSpectrum(self, rotor_speed)
+
+
+def _moment_arguments(order: object, cutoff: object) -> tuple[float, float | None]:
+    """The checked order ``k >= 0`` and band limit ``cutoff > 0`` (or None) of a moment."""
+    k = check_number("order", order, minimum=0.0)
+    if cutoff is None:
+        return k, None
+    return k, check_number("cutoff", cutoff, minimum=0.0, minimum_open=True)
 
 
 def _quad_moment(
@@ -381,7 +388,7 @@ class ScaledSpectrum(Spectrum):
     """
 
     def __init__(self, spectrum: Spectrum, factor: float, quantity_unit: str | None = None):
-        self.factor = _positive("factor", factor, allow_zero=True)
+        self.factor = check_number("factor", factor, minimum=0.0)
         self.base = spectrum
         self.frequency_unit = spectrum.frequency_unit
         self.quantity_unit = spectrum.quantity_unit if quantity_unit is None else quantity_unit
@@ -445,7 +452,7 @@ class AzimuthSpectrum(Spectrum):
                 f"to_azimuth needs a spectrum in rad/s; {spectrum!r} is in "
                 f"{spectrum.frequency_unit!r}"
             )
-        self.rotor_speed = _positive("rotor_speed", rotor_speed)
+        self.rotor_speed = check_number("rotor_speed", rotor_speed, minimum=0.0, minimum_open=True)
         self.base = spectrum
         self.frequency_unit = "per rev"
         self.quantity_unit = spectrum.quantity_unit
@@ -473,8 +480,8 @@ class AzimuthSpectrum(Spectrum):
         (float, float)
         """
         om = self.rotor_speed
-        k = _positive("order", order, allow_zero=True)
-        top = None if cutoff is None else _positive("cutoff", cutoff) * om
+        k, cutoff = _moment_arguments(order, cutoff)
+        top = None if cutoff is None else cutoff * om
         value, error = self.base.moment_estimate(k, top)
         return value / om**k, error / om**k
 

@@ -11,7 +11,9 @@ import scipy.linalg
 import scipy.signal
 
 from rotorrandom.errors import InputError
-from rotorrandom.spectra._checks import _FREQUENCY_UNITS, _check_option, _omega_array, _positive
+from rotorrandom.options import FrequencyUnit, check_option
+from rotorrandom.quantities import check_number
+from rotorrandom.spectra._checks import _omega_array
 
 
 # --------------------------------------------------------------------- shaping filter
@@ -58,7 +60,7 @@ class ShapingFilter:
         for name, arr in (("a", a), ("b", b), ("c", c), ("d", d)):
             if not np.all(np.isfinite(arr)):
                 raise InputError(f"{name} must be finite")
-        _check_option("frequency_unit", self.frequency_unit, _FREQUENCY_UNITS)
+        check_option("frequency_unit", self.frequency_unit, FrequencyUnit)
         for name, arr in (("a", a), ("b", b), ("c", c), ("d", d)):
             arr.setflags(write=False)
             object.__setattr__(self, name, arr)
@@ -216,7 +218,7 @@ class ShapingFilter:
             raise InputError(
                 f"to_azimuth needs a filter in rad/s; this one is in {self.frequency_unit!r}"
             )
-        om = _positive("rotor_speed", rotor_speed)
+        om = check_number("rotor_speed", rotor_speed, minimum=0.0, minimum_open=True)
         r = math.sqrt(om)
         return ShapingFilter(self.a / om, self.b / r, self.c, self.d * r, "per rev")
 

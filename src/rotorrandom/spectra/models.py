@@ -7,18 +7,12 @@ from functools import cache
 from typing import Literal
 
 import numpy as np
+import scipy.optimize
 
 from rotorrandom.errors import InputError
-from rotorrandom.quantities import Quantity
-from rotorrandom.spectra._checks import (
-    _FREQUENCY_UNITS,
-    _TAIL_RULES,
-    FrequencyUnit,
-    TailRule,
-    _check_option,
-    _omega_array,
-    _positive,
-)
+from rotorrandom.options import FrequencyUnit, GustComponent, TailRule, check_option
+from rotorrandom.quantities import Quantity, check_integer, check_number
+from rotorrandom.spectra._checks import _omega_array
 from rotorrandom.spectra.base import Spectrum
 from rotorrandom.spectra.filters import ShapingFilter, _balanced_tf2ss
 
@@ -38,6 +32,9 @@ AIRSPEED = Quantity(
 BANDWIDTH = Quantity(
     "bandwidth", "1", minimum=0.0, minimum_open=True, description="first-order bandwidth b"
 )
+
+Sides = Literal["two", "one"]  # TODO(options): not in rotorrandom.options
+"""Whether tabulated values are two-sided ``S(omega)`` or one-sided ``G = 2 S``."""
 
 
 class FirstOrder(Spectrum):
@@ -70,9 +67,9 @@ class FirstOrder(Spectrum):
         frequency_unit: FrequencyUnit = "per rev",
         quantity_unit: str = "1",
     ) -> None:
-        self.bandwidth = _positive("bandwidth", bandwidth)
-        self.intensity = _positive("intensity", intensity, allow_zero=True)
-        self.frequency_unit = _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
+        self.bandwidth = BANDWIDTH.check(bandwidth)
+        self.intensity = check_number("intensity", intensity, minimum=0.0)
+        self.frequency_unit = check_option("frequency_unit", frequency_unit, FrequencyUnit)
         self.quantity_unit = quantity_unit
 
     def __repr__(self) -> str:
@@ -155,9 +152,9 @@ class BandLimitedWhite(Spectrum):
         frequency_unit: FrequencyUnit = "per rev",
         quantity_unit: str = "1",
     ) -> None:
-        self.level = _positive("level", level, allow_zero=True)
-        self.cutoff = _positive("cutoff", cutoff)
-        self.frequency_unit = _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
+        self.level = check_number("level", level, minimum=0.0)
+        self.cutoff = check_number("cutoff", cutoff, minimum=0.0, minimum_open=True)
+        self.frequency_unit = check_option("frequency_unit", frequency_unit, FrequencyUnit)
         self.quantity_unit = quantity_unit
 
     def __repr__(self) -> str:
@@ -209,7 +206,7 @@ class Tabulated(Spectrum):
         self,
         omega: object,
         values: object,
-        sides: Literal["two", "one"] = "two",
+        sides: Sides = "two",
         tail: TailRule = "zero",
         tail_exponent: float | None = None,
         frequency_unit: FrequencyUnit = "per rev",
@@ -217,9 +214,9 @@ class Tabulated(Spectrum):
     ) -> None:
         w = np.asarray(omega, dtype=float).reshape(-1)
         s = np.asarray(values, dtype=float).reshape(-1)
-        _check_option("sides", sides, ("two", "one"))
-        self.tail = _check_option("tail", tail, _TAIL_RULES)
-        self.frequency_unit = _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
+        check_option("sides", sides, Sides)
+        self.tail = check_option("tail", tail, TailRule)
+        self.frequency_unit = check_option("frequency_unit", frequency_unit, FrequencyUnit)
         self.quantity_unit = quantity_unit
         if w.shape != s.shape or w.size < 2:
             raise InputError(
@@ -251,14 +248,10 @@ class Tabulated(Spectrum):
                 if s[-1] <= 0 or s[-2] <= 0:
                     raise InputError("tail='power' needs positive values at the last two points")
                 tail_exponent = -math.log(s[-1] / s[-2]) / math.log(w[-1] / w[-2])
-            try:
-                self.tail_exponent = float(tail_exponent)
-            except (TypeError, ValueError):
-                raise InputError(f"tail_exponent={tail_exponent!r} must be a number > 1") from None
-            if not self.tail_exponent > 1.0:
-                raise InputError(
-                    f"tail_exponent={self.tail_exponent!r} must exceed 1 for a finite variance"
-                )
+            # p > 1 for a finite variance
+            self.tail_exponent = check_number(
+                "tail_exponent", tail_exponent, minimum=1.0, minimum_open=True
+            )
             self.decay = self.tail_exponent if s[-1] > 0 else math.inf
         else:
             self.tail_exponent = None
@@ -313,10 +306,6 @@ class Tabulated(Spectrum):
 
 
 # ------------------------------------------------------------------ gust models
-Component = Literal["vertical", "longitudinal"]
-_COMPONENTS: tuple[str, ...] = ("vertical", "longitudinal")
-
-
 class _GustSpectrum(Spectrum):
     """Parameters and checks shared by the MIL-F-8785C gust spectra (rad/s, m/s).
 
@@ -327,12 +316,16 @@ class _GustSpectrum(Spectrum):
     quantity_unit = "m/s"
 
     def __init__(
-        self, sigma: float, scale_length: float, airspeed: float, component: Component = "vertical"
+        self,
+        sigma: float,
+        scale_length: float,
+        airspeed: float,
+        component: GustComponent = "vertical",
     ) -> None:
-        self.sigma = _positive("sigma", sigma, allow_zero=True)
-        self.scale_length = _positive("scale_length", scale_length)
-        self.airspeed = _positive("airspeed", airspeed)
-        self.component = _check_option("component", component, _COMPONENTS)
+        self.sigma = GUST_SIGMA.check(sigma)
+        self.scale_length = SCALE_LENGTH.check(scale_length)
+        self.airspeed = AIRSPEED.check(airspeed)
+        self.component = check_option("component", component, GustComponent)
         self.time_scale = self.scale_length / self.airspeed
 
     def __repr__(self) -> str:
@@ -456,8 +449,6 @@ def _von_karman_fit(
     ``VON_KARMAN_FIT_BAND`` (log-spaced points); then ``k`` is rescaled so that the
     variance is exact. Deterministic; computed once per order and component.
     """
-    import scipy.optimize
-
     x = np.logspace(*np.log10(VON_KARMAN_FIT_BAND), 400)
     target = np.log(_von_karman_shape(x, component))
 
@@ -549,9 +540,8 @@ class VonKarman(_GustSpectrum):
         -------
         ShapingFilter
         """
-        if not isinstance(order, int | np.integer) or not 1 <= order <= 6:
-            raise InputError(f"order={order!r} must be an integer from 1 to 6")
-        num, den, _ = _von_karman_fit(int(order), self.component)
+        num, den, _ = _von_karman_fit(check_integer("order", order, minimum=1, maximum=6),
+                                      self.component)
         a, b, c, d = _balanced_tf2ss(np.array(num), np.array(den))
         t = self.time_scale
         gain = self.sigma * math.sqrt(t)

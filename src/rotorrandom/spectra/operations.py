@@ -10,13 +10,9 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.spectra._checks import (
-    FrequencyUnit,
-    TailRule,
-    _frequency_label,
-    _omega_array,
-    _positive,
-)
+from rotorrandom.options import FrequencyUnit, TailRule
+from rotorrandom.quantities import check_number
+from rotorrandom.spectra._checks import _frequency_label, _omega_array
 from rotorrandom.spectra.base import Spectrum, _rational_moment
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
@@ -63,7 +59,7 @@ class ModulatedSpectrum(Spectrum):
 
     def __init__(self, spectrum: Spectrum, coefficients: dict[int, complex], fundamental: float):
         self.base = spectrum
-        self.fundamental = _positive("fundamental", fundamental)
+        self.fundamental = check_number("fundamental", fundamental, minimum=0.0, minimum_open=True)
         self.weights = {k: abs(c) ** 2 for k, c in coefficients.items() if c != 0}
         self.frequency_unit = spectrum.frequency_unit
         self.quantity_unit = spectrum.quantity_unit
@@ -241,7 +237,7 @@ def response_spectrum(
         return ResponseSpectrum(system.transfer, spectrum, (a, b, c, d), quantity_unit)
     if not callable(transfer_function):
         raise InputError("transfer_function must be callable omega -> H or an (a, b, c, d) tuple")
-    slope = _positive("transfer_decay", transfer_decay, allow_zero=True)
+    slope = check_number("transfer_decay", transfer_decay, minimum=0.0)
     return ResponseSpectrum(transfer_function, spectrum, None, quantity_unit, slope)
 
 
