@@ -397,3 +397,23 @@ def test_confidence_bounds_of_dc_and_nyquist_bins_have_half_the_degrees_of_freed
         covered = np.mean((lo * est <= truth) & (truth <= hi * est))
         # 95 % bounds; binomial standard error sqrt(0.95 0.05 / 4000) = 0.34 %, 4 sigma
         assert covered == pytest.approx(0.95, abs=4 * math.sqrt(0.95 * 0.05 / 4000))
+
+
+def test_welch_options_are_one_keyword_set_and_unknown_keywords_are_refused():
+    rng = np.random.default_rng(3)
+    x, y = rng.standard_normal((2, 4096))
+    est = psd(x, 1.0)
+    # the defaults of WelchOptions are scipy.signal.welch's
+    assert (est.attrs["window"], est.attrs["segment_length"]) == ("hann", 256)
+    assert (est.attrs["overlap_samples"], est.attrs["detrend"]) == (128, "constant")
+    same = {"segment_length": 512, "overlap": 0.25, "detrend": False, "window": "hamming"}
+    gamma = coherence(x, y, 1.0, **same)
+    assert gamma.attrs["segment_length"] == csd(x, y, 1.0, **same).attrs["segment_length"] == 512
+    assert psd(x, 1.0, **same).attrs["detrend"] == "False"
+    with pytest.raises(TypeError, match=r"psd\(\) got an unexpected keyword argument "
+                       r"'resolutoin' \(did you mean 'resolution'\?\)"):
+        psd(x, 1.0, resolutoin=0.1)
+    with pytest.raises(TypeError, match=r"coherence\(\) got an unexpected keyword argument"):
+        coherence(x, y, 1.0, nperseg=256)
+    with pytest.raises(InputError, match="detrend = 0: allowed values are 'constant', 'linear'"):
+        psd(x, 1.0, detrend=0)

@@ -198,6 +198,13 @@ def test_bad_model_parameters_name_the_argument():
         FirstOrder(1.0) + FirstOrder(1.0, frequency_unit="rad/s")
     with pytest.raises(InputError, match="airspeed = 0"):
         VonKarman(1.0, 300.0, 0.0)
+    # the gust limits are the case files' (spectra.models GUST_SIGMA ...): sigma > 0
+    with pytest.raises(InputError, match=r"sigma = 0.0: allowed is a finite number > 0 \[m s-1\]"):
+        Dryden(0.0, 30.0, 50.0)
+    with pytest.raises(InputError, match="bandwidth = '1': allowed is a finite number > 0"):
+        FirstOrder("1")  # a string is not a number
+    with pytest.raises(InputError, match=r"frequency_unit = 'rad/S'.*did you mean 'rad/s'"):
+        BandLimitedWhite(1.0, 2.0, frequency_unit="rad/S")
     with pytest.raises(InputError, match="spectrum must be a Spectrum; got str"):
         crossing_rate("FirstOrder", 1.0)
 

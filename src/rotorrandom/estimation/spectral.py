@@ -17,8 +17,9 @@ averages); the cross-spectrum magnitude (eq. 9.32) and the coherence (eq. 9.73).
 
 from __future__ import annotations
 
+import difflib
 import math
-from typing import Literal, get_args
+from typing import Literal, TypedDict, Unpack, get_args
 
 import numpy as np
 import scipy.signal
@@ -30,10 +31,56 @@ from rotorrandom.estimation._records import _check_rate, _check_record
 from rotorrandom.options import FrequencyUnit, check_option
 from rotorrandom.quantities import check_integer, check_number
 
-__all__ = ["coherence", "csd", "effective_averages", "psd"]
+__all__ = ["WelchOptions", "coherence", "csd", "effective_averages", "psd"]
 
 Detrend = Literal["constant", "linear", False]  # TODO(options): not in rotorrandom.options
 """Per-segment detrending of scipy.signal.welch (``False``: none)."""
+
+
+class WelchOptions(TypedDict, total=False):
+    """Keyword options that :func:`psd`, :func:`csd` and :func:`coherence` share.
+
+    The parameter set of ``scipy.signal.welch``, with the record's sampling; each
+    is optional, with the default given here.
+
+    Attributes
+    ----------
+    resolution : float or None
+        Wanted frequency spacing ``d omega`` (rad per unit time); sets the segment
+        length ``ceil(2 pi fs / d omega)``. Give it or ``segment_length``, not both.
+    segment_length : int or None
+        Samples per Welch segment (default 256, as in ``scipy.signal.welch``).
+    window : str
+        Window name for ``scipy.signal.get_window`` (default ``"hann"``, as scipy).
+    overlap : float
+        Fraction of a segment shared with the next, in [0, 1) (default 0.5, as scipy).
+    detrend : {"constant", "linear", False}
+        Per-segment detrending (default ``"constant"``, as scipy).
+    times : array_like or None
+        Sample times instead of ``sample_rate``; they must be uniform (else
+        :class:`~rotorrandom.errors.RecordError`). Default None.
+    frequency_unit : {"rad/s", "per rev"}
+        Label of the angular frequency (default ``"rad/s"``).
+    """
+
+    resolution: float | None
+    segment_length: int | None
+    window: str
+    overlap: float
+    detrend: Detrend
+    times: object
+    frequency_unit: FrequencyUnit
+
+
+_WELCH_DEFAULTS: WelchOptions = {
+    "resolution": None,
+    "segment_length": None,
+    "window": "hann",
+    "overlap": 0.5,
+    "detrend": "constant",
+    "times": None,
+    "frequency_unit": "rad/s",
+}
 
 
 # ----------------------------------------------------------------------- Welch setup
@@ -116,14 +163,6 @@ def effective_averages(
     return k / total
 
 
-def _welch_setup(x: np.ndarray, fs: float, resolution, segment_length, overlap, window) -> dict:
-    nseg = _segment_length(x.shape[-1], fs, resolution, segment_length)
-    nover = _overlap_samples(nseg, overlap)
-    _window(window, nseg)  # an unknown window is an InputError before scipy sees it
-    k = 1 + (x.shape[-1] - nseg) // (nseg - nover)
-    return {"nperseg": nseg, "noverlap": nover, "segments": k}
-
-
 def _two_sided(f: np.ndarray, g: np.ndarray, nseg: int) -> np.ndarray:
     """scipy one-sided per Hz -> two-sided per rad (DC and even Nyquist not doubled)."""
     factor = np.full(f.shape, 1.0 / (4.0 * np.pi))
@@ -133,32 +172,55 @@ def _two_sided(f: np.ndarray, g: np.ndarray, nseg: int) -> np.ndarray:
     return g * factor
 
 
-def _attrs(
-    frequency_unit: str,
-    units: str,
-    setup: dict,
-    window: str,
-    fs: float,
-    nd: float,
-    detrend: object,
-    rows: int,
-) -> dict:
-    return {
+def _welch_options(function: str, given: dict) -> WelchOptions:
+    """``given`` over the defaults; an unknown keyword is a TypeError, as Python's own."""
+    for key in given:
+        if key not in _WELCH_DEFAULTS:
+            near = difflib.get_close_matches(key, list(_WELCH_DEFAULTS), n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise TypeError(f"{function}() got an unexpected keyword argument {key!r}{hint}")
+    return {**_WELCH_DEFAULTS, **given}  # type: ignore[typeddict-item]
+
+
+def _welch(
+    records: tuple[np.ndarray, ...], sample_rate: float | None, units: str, options: WelchOptions
+) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Checked Welch estimate, two-sided in omega: the PSD of one record, the CSD of two.
+
+    Returns ``omega``, the estimate, and the attrs every estimate carries.
+    """
+    x = records[0]
+    window, detrend = options["window"], options["detrend"]
+    frequency_unit = options["frequency_unit"]
+    fs = _check_rate(sample_rate, options["times"], x.shape[-1])
+    _check_detrend(detrend)
+    check_option("frequency_unit", frequency_unit, FrequencyUnit)
+    nseg = _segment_length(x.shape[-1], fs, options["resolution"], options["segment_length"])
+    nover = _overlap_samples(nseg, options["overlap"])
+    _window(window, nseg)  # an unknown window is an InputError before scipy sees it
+    segments = 1 + (x.shape[-1] - nseg) // (nseg - nover)
+    estimator = scipy.signal.welch if len(records) == 1 else scipy.signal.csd
+    f, g = estimator(
+        *records, fs=fs, window=window, nperseg=nseg, noverlap=nover, detrend=detrend, axis=-1
+    )
+    nd = x.shape[0] * effective_averages(segments, nseg, nover, window)
+    attrs = {
         "sides": "two",
         "frequency_unit": frequency_unit,
         "units": units,
         "estimator": "Welch (scipy.signal), converted to two-sided in omega",
         "window": window,
         "detrend": str(detrend),
-        "segment_length": setup["nperseg"],
-        "overlap_samples": setup["noverlap"],
-        "segments_per_record": setup["segments"],
-        "records": rows,
+        "segment_length": nseg,
+        "overlap_samples": nover,
+        "segments_per_record": segments,
+        "records": x.shape[0],
         "sample_rate": fs,
-        "resolution": 2.0 * math.pi * fs / setup["nperseg"],
+        "resolution": 2.0 * math.pi * fs / nseg,
         "effective_averages": nd,
         "random_error": 1.0 / math.sqrt(nd),
     }
+    return 2.0 * np.pi * f, _two_sided(f, g.mean(axis=0), nseg), attrs
 
 
 def _check_detrend(detrend: object) -> object:
@@ -176,15 +238,9 @@ def psd(
     record: object,
     sample_rate: float | None,
     *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
     confidence: float = 0.95,
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
     quantity_unit: str = "1",
+    **options: Unpack[WelchOptions],
 ) -> xr.DataArray:
     """Two-sided PSD in angular frequency from a sampled record (Welch).
 
@@ -195,26 +251,13 @@ def psd(
     sample_rate : float
         Samples per unit time (per second, or per radian of azimuth). May be None
         when ``times`` are given.
-    resolution : float, optional
-        Wanted frequency spacing ``d omega`` (rad per unit time); sets the segment
-        length ``ceil(2 pi fs / d omega)``. Alternatively ``segment_length`` (samples);
-        default 256 as in ``scipy.signal.welch``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window`` (default ``"hann"``, as scipy).
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1) (default 0.5, as scipy).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
     confidence : float
         Level of the chi-square bounds (Bendat & Piersol eq. 8.159).
-    times : array_like, optional
-        Sample times; they must be uniform (else :class:`RecordError`).
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
     quantity_unit : str
         Unit of the recorded quantity, for the ``units`` attr.
+    **options
+        :class:`WelchOptions`: ``resolution``, ``segment_length``, ``window``,
+        ``overlap``, ``detrend``, ``times``, ``frequency_unit``.
 
     Returns
     -------
@@ -231,42 +274,18 @@ def psd(
         NaN or inf samples, non-uniform ``times``, or a record shorter than one
         segment of the asked resolution.
     """
-    x = _check_record(record)
-    fs = _check_rate(sample_rate, times, x.shape[-1])
-    _check_detrend(detrend)
-    check_option("frequency_unit", frequency_unit, FrequencyUnit)
-    setup = _welch_setup(x, fs, resolution, segment_length, overlap, window)
-    f, g = scipy.signal.welch(
-        x,
-        fs=fs,
-        window=window,
-        nperseg=setup["nperseg"],
-        noverlap=setup["noverlap"],
-        detrend=detrend,
-        axis=-1,
-    )
-    s = _two_sided(f, g.mean(axis=0), setup["nperseg"])
-    nd = x.shape[0] * effective_averages(
-        setup["segments"], setup["nperseg"], setup["noverlap"], window
-    )
+    welch = _welch_options("psd", options)
+    frequency_unit = welch["frequency_unit"]
+    units = f"({quantity_unit})^2/({frequency_unit})"
+    omega, s, attrs = _welch((_check_record(record),), sample_rate, units, welch)
+    nd = attrs["effective_averages"]
     # DC (and an even segment's Nyquist) bin of real data: chi-square with half the
     # degrees of freedom of the other bins (its periodogram has no imaginary part)
     dof = np.full(s.shape, 2.0 * nd)
     dof[0] = nd
-    if setup["nperseg"] % 2 == 0:
+    if attrs["segment_length"] % 2 == 0:
         dof[-1] = nd
     lower, upper = _chi2_bounds(s, dof, confidence)
-    omega = 2.0 * np.pi * f
-    attrs = _attrs(
-        frequency_unit,
-        f"({quantity_unit})^2/({frequency_unit})",
-        setup,
-        window,
-        fs,
-        nd,
-        detrend,
-        x.shape[0],
-    )
     attrs["confidence"] = confidence
     attrs["quantity_unit"] = quantity_unit
     return xr.DataArray(
@@ -296,17 +315,7 @@ def _chi2_bounds(
 
 
 def csd(
-    x: object,
-    y: object,
-    sample_rate: float | None,
-    *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
+    x: object, y: object, sample_rate: float | None, **options: Unpack[WelchOptions]
 ) -> xr.DataArray:
     """Two-sided cross-spectrum ``S_xy(omega) = E[X*(omega) Y(omega)]`` (eq. 2.1.6, 2.1.11).
 
@@ -319,20 +328,8 @@ def csd(
         Records of equal shape (1-D, or 2-D realisations x time, pooled).
     sample_rate : float
         Samples per unit time (None if ``times`` given).
-    resolution : float, optional
-        Frequency spacing ``d omega`` (rad per unit time); or ``segment_length``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window``.
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
-    times : array_like, optional
-        Sample times, checked for uniform spacing.
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
+    **options
+        :class:`WelchOptions`, as for :func:`psd`.
 
     Returns
     -------
@@ -344,44 +341,15 @@ def csd(
     xa, ya = _check_record(x, "x"), _check_record(y, "y")
     if xa.shape != ya.shape:
         raise RecordError(f"x and y must have the same shape; got {xa.shape} and {ya.shape}")
-    fs = _check_rate(sample_rate, times, xa.shape[-1])
-    _check_detrend(detrend)
-    check_option("frequency_unit", frequency_unit, FrequencyUnit)
-    setup = _welch_setup(xa, fs, resolution, segment_length, overlap, window)
-    f, g = scipy.signal.csd(
-        xa,
-        ya,
-        fs=fs,
-        window=window,
-        nperseg=setup["nperseg"],
-        noverlap=setup["noverlap"],
-        detrend=detrend,
-        axis=-1,
-    )
-    s = _two_sided(f, g.mean(axis=0), setup["nperseg"])
-    nd = xa.shape[0] * effective_averages(
-        setup["segments"], setup["nperseg"], setup["noverlap"], window
-    )
-    attrs = _attrs(
-        frequency_unit, f"1/({frequency_unit})", setup, window, fs, nd, detrend, xa.shape[0]
-    )
+    welch = _welch_options("csd", options)
+    omega, s, attrs = _welch((xa, ya), sample_rate, f"1/({welch['frequency_unit']})", welch)
     return xr.DataArray(
-        s, dims=("omega",), coords={"omega": 2.0 * np.pi * f}, name="csd", attrs=attrs
+        s, dims=("omega",), coords={"omega": omega}, name="csd", attrs=attrs
     )
 
 
 def coherence(
-    x: object,
-    y: object,
-    sample_rate: float | None,
-    *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
+    x: object, y: object, sample_rate: float | None, **options: Unpack[WelchOptions]
 ) -> xr.DataArray:
     """Magnitude-squared coherence ``|S_xy|^2 / (S_xx S_yy)`` (pooled over realisations).
 
@@ -390,21 +358,9 @@ def coherence(
     x, y : array_like
         Records of equal shape.
     sample_rate : float
-        Samples per unit time (None if ``times`` given).
-    resolution : float, optional
-        Frequency spacing ``d omega`` (rad per unit time); or ``segment_length``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window``.
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
-    times : array_like, optional
-        Sample times, checked for uniform spacing.
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
+        As for :func:`csd`, with the same ``**options``.
+    **options
+        :class:`WelchOptions`.
 
     Returns
     -------
@@ -412,18 +368,10 @@ def coherence(
         Over ``omega``, with coordinate ``random_error`` = Bendat & Piersol eq. 9.73,
         ``sqrt(2) (1 - gamma^2) / (|gamma| sqrt(n_d))``.
     """
-    kw = {
-        "resolution": resolution,
-        "segment_length": segment_length,
-        "window": window,
-        "overlap": overlap,
-        "detrend": detrend,
-        "times": times,
-        "frequency_unit": frequency_unit,
-    }
-    sxy = csd(x, y, sample_rate, **kw)
-    sxx = psd(x, sample_rate, **kw)
-    syy = psd(y, sample_rate, **kw)
+    _welch_options("coherence", options)  # an unknown keyword names this function
+    sxy = csd(x, y, sample_rate, **options)
+    sxx = psd(x, sample_rate, **options)
+    syy = psd(y, sample_rate, **options)
     with np.errstate(invalid="ignore", divide="ignore"):
         gamma2 = np.abs(sxy.values) ** 2 / (sxx.values * syy.values)
         nd = sxy.attrs["effective_averages"]

@@ -333,19 +333,7 @@ class SumSpectrum(Spectrum):
         return sum(t._evaluate(w) for t in self.terms)
 
     def moment_estimate(self, order: float, cutoff: float | None = None) -> tuple[float, float]:
-        """Sum of the terms' moments and error estimates (see :meth:`Spectrum.moment`).
-
-        Parameters
-        ----------
-        order : float
-            ``k >= 0``.
-        cutoff : float, optional
-            Band limit.
-
-        Returns
-        -------
-        (float, float)
-        """
+        """Sum of the terms' moments and errors (arguments: :meth:`Spectrum.moment_estimate`)."""
         parts = [t.moment_estimate(order, cutoff) for t in self.terms]
         return float(sum(p[0] for p in parts)), float(sum(p[1] for p in parts))
 
@@ -373,7 +361,26 @@ class SumSpectrum(Spectrum):
         return _spectral_factor([t.shaping_filter() for t in self.terms])
 
 
-class ScaledSpectrum(Spectrum):
+class _DerivedSpectrum(Spectrum):
+    """A spectrum made from one other, ``base``, whose units, decay and rationality it
+    keeps unless told otherwise."""
+
+    def __init__(
+        self,
+        base: Spectrum,
+        *,
+        frequency_unit: str | None = None,
+        quantity_unit: str | None = None,
+        is_rational: bool | None = None,
+    ) -> None:
+        self.base = base
+        self.frequency_unit = base.frequency_unit if frequency_unit is None else frequency_unit
+        self.quantity_unit = base.quantity_unit if quantity_unit is None else quantity_unit
+        self.is_rational = base.is_rational if is_rational is None else is_rational
+        self.decay = base.decay
+
+
+class ScaledSpectrum(_DerivedSpectrum):
     """``factor * S``: the spectrum of ``sqrt(factor)`` times the process (``c * s``).
 
     Parameters
@@ -389,11 +396,7 @@ class ScaledSpectrum(Spectrum):
 
     def __init__(self, spectrum: Spectrum, factor: float, quantity_unit: str | None = None):
         self.factor = check_number("factor", factor, minimum=0.0)
-        self.base = spectrum
-        self.frequency_unit = spectrum.frequency_unit
-        self.quantity_unit = spectrum.quantity_unit if quantity_unit is None else quantity_unit
-        self.decay = spectrum.decay
-        self.is_rational = spectrum.is_rational
+        super().__init__(spectrum, quantity_unit=quantity_unit)
 
     def __repr__(self) -> str:
         return f"{self.factor!r} * {self.base!r}"
@@ -402,19 +405,7 @@ class ScaledSpectrum(Spectrum):
         return self.factor * self.base._evaluate(w)
 
     def moment_estimate(self, order: float, cutoff: float | None = None) -> tuple[float, float]:
-        """``factor`` times the base spectrum's moment and error estimate.
-
-        Parameters
-        ----------
-        order : float
-            ``k >= 0``.
-        cutoff : float, optional
-            Band limit.
-
-        Returns
-        -------
-        (float, float)
-        """
+        """``factor`` times the base moment and error (see :meth:`Spectrum.moment_estimate`)."""
         value, error = self.base.moment_estimate(order, cutoff)
         if self.factor == 0.0:  # the zero process: every moment is 0, even where S diverges
             return 0.0, 0.0
@@ -432,7 +423,7 @@ class ScaledSpectrum(Spectrum):
         return ShapingFilter(f.a, f.b, r * f.c, r * f.d, f.frequency_unit)
 
 
-class AzimuthSpectrum(Spectrum):
+class AzimuthSpectrum(_DerivedSpectrum):
     """A rad/s spectrum seen in azimuth frequency: ``S_psi(nu) = Omega S(Omega nu)``.
 
     ``nu`` in per rev; moments scale as ``m_k^psi = Omega^-k m_k`` so the variance
@@ -453,11 +444,7 @@ class AzimuthSpectrum(Spectrum):
                 f"{spectrum.frequency_unit!r}"
             )
         self.rotor_speed = check_number("rotor_speed", rotor_speed, minimum=0.0, minimum_open=True)
-        self.base = spectrum
-        self.frequency_unit = "per rev"
-        self.quantity_unit = spectrum.quantity_unit
-        self.decay = spectrum.decay
-        self.is_rational = spectrum.is_rational
+        super().__init__(spectrum, frequency_unit="per rev")
 
     def __repr__(self) -> str:
         return f"{self.base!r}.to_azimuth(rotor_speed={self.rotor_speed!r})"
@@ -466,19 +453,8 @@ class AzimuthSpectrum(Spectrum):
         return self.rotor_speed * self.base._evaluate(self.rotor_speed * w)
 
     def moment_estimate(self, order: float, cutoff: float | None = None) -> tuple[float, float]:
-        """``Omega^-k`` times the base moment and error (cutoff scaled by ``Omega``).
-
-        Parameters
-        ----------
-        order : float
-            ``k >= 0``.
-        cutoff : float, optional
-            Band limit in per rev.
-
-        Returns
-        -------
-        (float, float)
-        """
+        """``Omega^-k`` times the base moment and error; ``cutoff`` in per rev is scaled
+        by ``Omega`` (arguments: :meth:`Spectrum.moment_estimate`)."""
         om = self.rotor_speed
         k, cutoff = _moment_arguments(order, cutoff)
         top = None if cutoff is None else cutoff * om

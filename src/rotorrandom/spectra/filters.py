@@ -96,10 +96,12 @@ class ShapingFilter:
     def psd(self, omega: object) -> np.ndarray:
         """Two-sided output PSD ``|H(i omega)|^2 / (2 pi)`` for unit white-noise input.
 
+        Its integral over all omega is :meth:`variance` (finite when ``d = 0``).
+
         Parameters
         ----------
         omega : array_like
-            Angular frequencies (any shape) in the filter's ``frequency_unit``.
+            As in :meth:`transfer`.
 
         Returns
         -------

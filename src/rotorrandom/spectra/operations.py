@@ -13,7 +13,7 @@ from rotorrandom.errors import InputError
 from rotorrandom.options import FrequencyUnit, TailRule
 from rotorrandom.quantities import check_number
 from rotorrandom.spectra._checks import _frequency_label, _omega_array
-from rotorrandom.spectra.base import Spectrum, _rational_moment
+from rotorrandom.spectra.base import Spectrum, _DerivedSpectrum, _rational_moment
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
 
@@ -42,7 +42,7 @@ def _fourier_dict(coefficients: object) -> dict[int, complex]:
     return out
 
 
-class ModulatedSpectrum(Spectrum):
+class ModulatedSpectrum(_DerivedSpectrum):
     """Time-averaged PSD of ``x(t) A(t)``, ``A = sum_k c_k exp(i k w0 t)`` (eq. A-3).
 
     Made by :func:`modulated`.
@@ -58,12 +58,9 @@ class ModulatedSpectrum(Spectrum):
     """
 
     def __init__(self, spectrum: Spectrum, coefficients: dict[int, complex], fundamental: float):
-        self.base = spectrum
+        super().__init__(spectrum, is_rational=False)  # cyclostationary: no shaping filter
         self.fundamental = check_number("fundamental", fundamental, minimum=0.0, minimum_open=True)
         self.weights = {k: abs(c) ** 2 for k, c in coefficients.items() if c != 0}
-        self.frequency_unit = spectrum.frequency_unit
-        self.quantity_unit = spectrum.quantity_unit
-        self.decay = spectrum.decay
 
     def __repr__(self) -> str:
         return f"modulated({self.base!r}, harmonics={sorted(self.weights)})"
@@ -137,7 +134,7 @@ def modulated(
 
 
 # ------------------------------------------------------------------ linear response
-class ResponseSpectrum(Spectrum):
+class ResponseSpectrum(_DerivedSpectrum):
     """``S_y = |H(omega)|^2 S_x(omega)`` of a constant-parameter linear system (eq. 2.2.5).
 
     Made by :func:`response_spectrum`.
@@ -164,12 +161,13 @@ class ResponseSpectrum(Spectrum):
         quantity_unit: str,
         transfer_decay: float = 0.0,
     ):
+        super().__init__(
+            spectrum,
+            quantity_unit=quantity_unit,
+            is_rational=state_space is not None and spectrum.is_rational,
+        )
         self.transfer = transfer
-        self.base = spectrum
         self.state_space = state_space
-        self.frequency_unit = spectrum.frequency_unit
-        self.quantity_unit = quantity_unit
-        self.is_rational = state_space is not None and spectrum.is_rational
         self.decay = spectrum.decay + 2.0 * transfer_decay
         if self.is_rational:
             self.decay = 2.0 * self.shaping_filter().relative_degree()

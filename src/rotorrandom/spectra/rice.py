@@ -4,7 +4,8 @@ parameters and the distribution of peaks."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import Any, TypeVar
 
 import numpy as np
 import scipy.special
@@ -14,6 +15,24 @@ from rotorrandom.errors import InputError
 from rotorrandom.spectra._checks import _omega_array
 from rotorrandom.spectra.base import Spectrum
 
+#: The parameters every statistic of a spectrum has, written once for their docstrings.
+_PARAMETERS = """Parameters
+    ----------
+    spectrum : Spectrum
+        Two-sided PSD in angular frequency.
+    cutoff : float, optional
+        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges)."""
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _documented(func: _F) -> _F:
+    """Put :data:`_PARAMETERS` in place of ``{parameters}`` in ``func``'s docstring."""
+    if func.__doc__:
+        func.__doc__ = func.__doc__.replace("{parameters}", _PARAMETERS)
+    return func
+
 
 def _spectrum(spectrum: object) -> Spectrum:
     if not isinstance(spectrum, Spectrum):
@@ -22,19 +41,15 @@ def _spectrum(spectrum: object) -> Spectrum:
 
 
 # ------------------------------------------------------------------ statistics
+@_documented
 def spectral_moments(
     spectrum: Spectrum, orders: Sequence[float] = (0, 1, 2, 4), cutoff: float | None = None
 ) -> dict[float, float]:
     """Spectral moments ``m_k = integral |omega|^k S d omega`` for each order.
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
+    {parameters}
     orders : sequence of float
         Orders ``k >= 0``.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
 
     Returns
     -------
@@ -45,15 +60,11 @@ def spectral_moments(
     return {k: spectrum.moment(k, cutoff) for k in orders}
 
 
+@_documented
 def derivative_variance(spectrum: Spectrum, cutoff: float | None = None) -> float:
     """Variance of the time derivative, ``sigma_xdot^2 = m_2`` (eq. 2.1.15).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
+    {parameters}
 
     Returns
     -------
@@ -64,6 +75,7 @@ def derivative_variance(spectrum: Spectrum, cutoff: float | None = None) -> floa
     return spectrum.moment(2, cutoff)
 
 
+@_documented
 def zero_crossing_rate(spectrum: Spectrum, cutoff: float | None = None) -> float:
     """Expected zero up-crossings per unit time, Rice (eq. 2.1.17 in omega).
 
@@ -71,12 +83,7 @@ def zero_crossing_rate(spectrum: Spectrum, cutoff: float | None = None) -> float
     ``"rad/s"`` spectra and per radian of azimuth for ``"per rev"`` spectra
     (multiply by ``2 pi`` for crossings per revolution).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
+    {parameters}
 
     Returns
     -------
@@ -89,6 +96,7 @@ def zero_crossing_rate(spectrum: Spectrum, cutoff: float | None = None) -> float
     return math.sqrt(m2 / m0) / (2.0 * math.pi) if m0 > 0 else 0.0
 
 
+@_documented
 def crossing_rate(
     spectrum: Spectrum, level: object, mean: float = 0.0, cutoff: float | None = None
 ) -> np.ndarray:
@@ -97,16 +105,11 @@ def crossing_rate(
     ``nu_a = nu_0 exp(-(a - mean)^2 / (2 sigma^2))`` with ``nu_0`` from
     :func:`zero_crossing_rate` (same unit conventions).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
+    {parameters}
     level : float or array_like
         Levels ``a`` (vectorised).
     mean : float
         Mean of the process.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
 
     Returns
     -------
@@ -121,15 +124,11 @@ def crossing_rate(
         return nu0 * np.exp(-((a - mean) ** 2) / (2.0 * m0))
 
 
+@_documented
 def peak_rate(spectrum: Spectrum, cutoff: float | None = None) -> float:
     """Expected number of maxima per unit time, ``(1/2 pi) sqrt(m_4 / m_2)`` (Rice 1945).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
+    {parameters}
 
     Returns
     -------
@@ -148,15 +147,11 @@ def peak_rate(spectrum: Spectrum, cutoff: float | None = None) -> float:
     return math.sqrt(m4 / m2) / (2.0 * math.pi)
 
 
+@_documented
 def bandwidth_parameters(spectrum: Spectrum, cutoff: float | None = None) -> dict[str, float]:
     """Spectral bandwidth parameters (0 = narrow band).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
+    {parameters}
 
     Returns
     -------
@@ -188,6 +183,7 @@ def bandwidth_parameters(spectrum: Spectrum, cutoff: float | None = None) -> dic
     }
 
 
+@_documented
 def peak_distribution(
     spectrum: Spectrum, levels: object, cutoff: float | None = None
 ) -> xr.Dataset:
@@ -201,14 +197,9 @@ def peak_distribution(
 
     Rayleigh for ``eps -> 0`` (narrow band), Gaussian for ``eps -> 1``.
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
+    {parameters}
     levels : array_like
         Peak values ``a`` (in the unit of the process).
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
 
     Returns
     -------
@@ -247,15 +238,11 @@ def peak_distribution(
     )
 
 
+@_documented
 def statistics(spectrum: Spectrum, cutoff: float | None = None) -> xr.Dataset:
     """Table of the statistics of a spectrum (moments, Rice rates, bandwidth).
 
-    Parameters
-    ----------
-    spectrum : Spectrum
-        Two-sided PSD in angular frequency.
-    cutoff : float, optional
-        Band limit ``|omega| <= cutoff`` for every moment (needed where a moment diverges).
+    {parameters}
 
     Returns
     -------
