@@ -20,7 +20,8 @@ def figure2(ds: xr.Dataset) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        From :func:`rotorrandom.flapping.figure2.figure2_dataset`.
+        From :func:`rotorrandom.flapping.figure2.figure2_dataset`: ``psd(panel, method,
+        omega)``, with ``psd_lower``/``psd_upper`` for the simulation.
 
     Returns
     -------
@@ -60,7 +61,8 @@ def advance_ratio_sweep(ds: xr.Dataset) -> Figure:
     Parameters
     ----------
     ds : xarray.Dataset
-        From :func:`rotorrandom.flapping.figure2.advance_ratio_sweep`.
+        From :func:`rotorrandom.flapping.figure2.advance_ratio_sweep`:
+        ``rms(advance_ratio, method)``, attrs ``stability_boundary``, ``lock_number``.
 
     Returns
     -------

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 __all__ = ["ensemble_psd", "ensemble_variance_by_azimuth"]
@@ -12,8 +13,24 @@ __all__ = ["ensemble_psd", "ensemble_variance_by_azimuth"]
 _Z95 = 1.96
 
 
-def _output(result: xr.Dataset, output: str | None) -> str:
-    return str(result["output"].values[0]) if output is None else output
+def _estimate(
+    result: xr.Dataset, variable: str, output: str | None
+) -> tuple[str, xr.DataArray, xr.DataArray]:
+    """The output's name (default the first), ``variable`` and its standard error there."""
+    name = str(result["output"].values[0]) if output is None else output
+    where = {"output": name}
+    return name, result[variable].sel(where), result[f"{variable}_standard_error"].sel(where)
+
+
+def _with_band(
+    x: np.ndarray, value: xr.DataArray, se: xr.DataArray, label: str, band: str
+) -> tuple[Figure, Axes]:
+    """A figure with an ensemble estimate and its 95 % band ``value +- 1.96 se`` over ``x``."""
+    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    ax = fig.subplots()
+    ax.fill_between(x, value - _Z95 * se, value + _Z95 * se, alpha=0.3, label=band)
+    ax.plot(x, value, label=label)
+    return fig, ax
 
 
 def ensemble_psd(
@@ -34,16 +51,12 @@ def ensemble_psd(
     -------
     matplotlib.figure.Figure
     """
-    name = _output(result, output)
-    psd = result["psd"].sel(output=name)
-    se = result["psd_standard_error"].sel(output=name)
+    name, psd, se = _estimate(result, "psd", output)
     keep = psd["omega"] >= 0
-    omega = psd["omega"][keep].values
-    fig = Figure(figsize=(7, 4.5), layout="constrained")
-    ax = fig.subplots()
-    ax.fill_between(omega, (psd - _Z95 * se)[keep], (psd + _Z95 * se)[keep], alpha=0.3,
-                    label="95 % band (ensemble spread)")
-    ax.plot(omega, psd[keep], label=f"simulation, {result.attrs.get('realizations')} records")
+    label = f"simulation, {result.attrs.get('realizations')} records"
+    fig, ax = _with_band(
+        psd["omega"][keep].values, psd[keep], se[keep], label, "95 % band (ensemble spread)"
+    )
     if exact is not None:
         values = np.asarray(exact.values).real.reshape(exact.sizes["omega"], -1)[:, 0]
         ax.plot(exact["omega"], values, "k--", label="exact")
@@ -63,20 +76,15 @@ def ensemble_variance_by_azimuth(result: xr.Dataset, output: str | None = None) 
         From :func:`rotorrandom.simulate` (``exact_variance_by_azimuth`` is the
         discrete periodic Lyapunov solution of the same system).
     output : str, optional
-        Output to draw (default the first).
+        Output to draw (default the first), as in :func:`ensemble_psd`.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    name = _output(result, output)
-    var = result["variance_by_azimuth"].sel(output=name)
-    se = result["variance_by_azimuth_standard_error"].sel(output=name)
+    name, var, se = _estimate(result, "variance_by_azimuth", output)
     azimuth_deg = np.degrees(result["azimuth"].values)
-    fig = Figure(figsize=(7, 4.5), layout="constrained")
-    ax = fig.subplots()
-    ax.fill_between(azimuth_deg, var - _Z95 * se, var + _Z95 * se, alpha=0.3, label="95 % band")
-    ax.plot(azimuth_deg, var, label="simulation")
+    fig, ax = _with_band(azimuth_deg, var, se, "simulation", "95 % band")
     ax.plot(azimuth_deg, result["exact_variance_by_azimuth"].sel(output=name), "k--",
             label="exact (periodic Lyapunov)")
     ax.set_xlabel("azimuth [deg]")
