@@ -61,6 +61,11 @@ class _ModalMethod:
 
     shapes: np.ndarray
 
+    def modal_deflection_csd(self, force_csd: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """Cross-spectra of the modal coordinates (n, N, N): ``S^eta`` of the real modes
+        (eq. 4.3.34), ``S^q`` of the complex modes (eq. 4.4.16)."""
+        raise NotImplementedError
+
     def output_csd(
         self,
         force_csd: np.ndarray,
@@ -68,7 +73,18 @@ class _ModalMethod:
         outputs: list[np.ndarray],
         modal_hook: ModalHook = None,
     ) -> list[np.ndarray]:
-        raise NotImplementedError
+        """``S^o = conj(T Psi) S^modal (T Psi)^T`` for each output matrix ``T``;
+        ``modal_hook`` may alter the modal spectra first."""
+        s_modal = self.modal_deflection_csd(force_csd, omega)
+        if modal_hook is not None:
+            s_modal = modal_hook(s_modal)
+        return self.outputs_from_modal(s_modal, outputs)
+
+    def outputs_from_modal(self, modal: np.ndarray, outputs: list[np.ndarray]) -> list[np.ndarray]:
+        """Physical output spectra from modal spectra (eq. 4.3.30 real modes, 4.4.17 complex
+        modes; the conjugate is a no-op for the real shapes)."""
+        bases = [T @ self.shapes for T in outputs]
+        return [B.conj() @ modal @ B.T for B in bases]
 
     def deflection_csd(
         self, force_csd: np.ndarray, omega: np.ndarray, modal_hook: ModalHook = None
@@ -153,24 +169,6 @@ class RealModes(_ModalMethod):
             return np.conj(h)[:, :, None] * s_phi * h[:, None, :]
         return solve_sandwich(self._modal_stiffness(omega), s_phi)
 
-    def output_csd(
-        self,
-        force_csd: np.ndarray,
-        omega: np.ndarray,
-        outputs: list[np.ndarray],
-        modal_hook: ModalHook = None,
-    ) -> list[np.ndarray]:
-        """``S^o = (T Phi) S^eta (T Phi)^T`` for each output matrix ``T``."""
-        s_eta = self.modal_deflection_csd(force_csd, omega)
-        if modal_hook is not None:
-            s_eta = modal_hook(s_eta)
-        return self.outputs_from_modal(s_eta, outputs)
-
-    def outputs_from_modal(self, s_eta: np.ndarray, outputs: list[np.ndarray]) -> list[np.ndarray]:
-        """Physical output spectra from modal deflection spectra (eq. 4.3.30)."""
-        bases = [T @ self.shapes for T in outputs]
-        return [B @ s_eta @ B.T for B in bases]
-
 
 class RealModesUncoupled(RealModes):
     """Real modes with modal cross damping neglected (eq. 4.3.15-4.3.16)."""
@@ -185,7 +183,8 @@ class ComplexModes(_ModalMethod):
     Parameters
     ----------
     model : ElementModel
-        ``mass``, ``damping``, ``stiffness``.
+        ``mass``, ``damping``, ``stiffness``; its :class:`RealModes` come first (the
+        balanced state matrix is written in their coordinates).
     modes : int, optional
         Keep the ``2 * modes`` eigenvalues of smallest modulus (a complex-conjugate
         pair is never split; the report's modes come in such pairs).
@@ -244,18 +243,8 @@ class ComplexModes(_ModalMethod):
         h = self.modal_response(omega)
         return (self.shapes[None] * h[:, None, :]) @ self.shapes.T
 
-    def output_csd(
-        self,
-        force_csd: np.ndarray,
-        omega: np.ndarray,
-        outputs: list[np.ndarray],
-        modal_hook: ModalHook = None,
-    ) -> list[np.ndarray]:
-        """``S^o = conj(T Psi_y) S^q (T Psi_y)^T`` for each output matrix ``T``."""
+    def modal_deflection_csd(self, force_csd: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """``S^q = conj(h) S^phi h^T`` with ``S^phi = Psi_y^H S^f Psi_y`` (eq. 4.4.15-4.4.16)."""
         h = self.modal_response(omega)
         s_phi = self.shapes.conj().T @ force_csd @ self.shapes  # eq. 4.4.15
-        s_q = np.conj(h)[:, :, None] * s_phi * h[:, None, :]  # eq. 4.4.16
-        if modal_hook is not None:
-            s_q = modal_hook(s_q)
-        bases = [T @ self.shapes for T in outputs]
-        return [B.conj() @ s_q @ B.T for B in bases]  # eq. 4.4.17
+        return np.conj(h)[:, :, None] * s_phi * h[:, None, :]  # eq. 4.4.16
