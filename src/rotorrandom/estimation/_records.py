@@ -39,25 +39,30 @@ def _check_record(record: object, name: str = "record") -> np.ndarray:
 
 
 def _check_rate(sample_rate: object, times: object, n: int) -> float:
-    if times is not None:
-        t = np.asarray(times, dtype=float).reshape(-1)
-        if t.size != n:
-            raise RecordError(f"times has {t.size} values but the record has {n} samples")
-        if not np.all(np.isfinite(t)):
-            raise RecordError("times contains NaN or inf")
-        dt = np.diff(t)
-        step = float(np.median(dt))
-        if step <= 0 or np.max(np.abs(dt - step)) > 1e-6 * step:
-            worst = int(np.argmax(np.abs(dt - step)))
-            raise RecordError(
-                f"times are not uniformly spaced (step {dt[worst]!r} at index {worst}, median "
-                f"{step!r}); resample to a uniform grid first"
+    fs = None
+    if sample_rate is not None:
+        fs = check_number("sample_rate", sample_rate, minimum=0.0, minimum_open=True)
+    if times is None:
+        if fs is None:
+            raise InputError(
+                "sample_rate is required (samples per unit time) unless times are given"
             )
-        if sample_rate is not None and not math.isclose(1 / step, float(sample_rate), rel_tol=1e-6):
-            raise RecordError(
-                f"sample_rate={sample_rate!r} disagrees with the times (1/step = {1 / step!r})"
-            )
-        return 1.0 / step
-    if sample_rate is None:
-        raise InputError("sample_rate is required (samples per unit time) unless times are given")
-    return check_number("sample_rate", sample_rate, minimum=0.0, minimum_open=True)
+        return fs
+    t = np.asarray(times, dtype=float).reshape(-1)
+    if t.size != n:
+        raise RecordError(f"times has {t.size} values but the record has {n} samples")
+    if not np.all(np.isfinite(t)):
+        raise RecordError("times contains NaN or inf")
+    dt = np.diff(t)
+    step = float(np.median(dt))
+    if step <= 0 or np.max(np.abs(dt - step)) > 1e-6 * step:
+        worst = int(np.argmax(np.abs(dt - step)))
+        raise RecordError(
+            f"times are not uniformly spaced (step {dt[worst]!r} at index {worst}, median "
+            f"{step!r}); resample to a uniform grid first"
+        )
+    if fs is not None and not math.isclose(1 / step, fs, rel_tol=1e-6):
+        raise RecordError(
+            f"sample_rate = {sample_rate!r} disagrees with the times (1/step = {1 / step!r})"
+        )
+    return 1.0 / step

@@ -276,8 +276,8 @@ def psd(
     """
     welch = _welch_options("psd", options)
     frequency_unit = welch["frequency_unit"]
-    units = f"({quantity_unit})^2/({frequency_unit})"
-    omega, s, attrs = _welch((_check_record(record),), sample_rate, units, welch)
+    psd_units = f"({quantity_unit})^2/({frequency_unit})"
+    omega, s, attrs = _welch((_check_record(record),), sample_rate, psd_units, welch)
     nd = attrs["effective_averages"]
     # DC (and an even segment's Nyquist) bin of real data: chi-square with half the
     # degrees of freedom of the other bins (its periodogram has no imaginary part)

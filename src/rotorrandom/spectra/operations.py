@@ -33,7 +33,7 @@ def _fourier_dict(coefficients: object) -> dict[int, complex]:
         out = {k - kmax: complex(v) for k, v in enumerate(arr)}
     for k, v in out.items():
         if not (math.isfinite(v.real) and math.isfinite(v.imag)):
-            raise InputError(f"fourier_coefficients[{k}]={v!r} must be finite")
+            raise InputError(f"fourier_coefficients[{k}] = {v!r}: allowed is a finite number")
         if not np.isclose(out.get(-k, 0.0), v.conjugate(), rtol=1e-12, atol=1e-14 * abs(v)):
             raise InputError(
                 f"fourier_coefficients: c[{-k}] must be conj(c[{k}]) (a real modulation A(t)); "
