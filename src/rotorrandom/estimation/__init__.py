@@ -12,8 +12,8 @@ independent realisations of one process (rows), pooled into one estimate.
 The package, one job a module:
 
 * :mod:`~rotorrandom.estimation._records` — record and sample-rate checks;
-* :mod:`~rotorrandom.estimation.spectral` — PSD, CSD, coherence, effective averages,
-  confidence bounds;
+* :mod:`~rotorrandom.estimation.spectral` — PSD, CSD, coherence (their shared keywords
+  are :class:`WelchOptions`), effective averages, confidence bounds;
 * :mod:`~rotorrandom.estimation.correlations` — auto- and cross-correlation;
 * :mod:`~rotorrandom.estimation.crossings` — level-crossing counts and rates;
 * :mod:`~rotorrandom.estimation.planning` — record length for a wanted error.
@@ -33,10 +33,17 @@ True
 from rotorrandom.estimation.correlations import correlation
 from rotorrandom.estimation.crossings import crossing_counts
 from rotorrandom.estimation.planning import RecordPlan, plan_record
-from rotorrandom.estimation.spectral import coherence, csd, effective_averages, psd
+from rotorrandom.estimation.spectral import (
+    WelchOptions,
+    coherence,
+    csd,
+    effective_averages,
+    psd,
+)
 
 __all__ = [
     "RecordPlan",
+    "WelchOptions",
     "coherence",
     "correlation",
     "crossing_counts",
