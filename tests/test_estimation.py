@@ -323,8 +323,8 @@ def test_peaks_against_exact_sampled_probabilities_and_cartwright_longuet_higgin
     [
         (lambda: psd([1.0, np.nan, 2.0] * 200, 1.0), RecordError, "NaN"),
         (lambda: psd(np.ones(100), 1.0, resolution=0.01), RecordError, "too short"),
-        (lambda: psd(np.ones(1000), -2.0), InputError, "sample_rate=-2"),
-        (lambda: psd(np.ones(1000), 1.0, detrend="cubic"), InputError, "detrend='cubic'"),
+        (lambda: psd(np.ones(1000), -2.0), InputError, "sample_rate = -2"),
+        (lambda: psd(np.ones(1000), 1.0, detrend="cubic"), InputError, "detrend = 'cubic'"),
         (lambda: psd(np.ones((2, 2, 300)), 1.0), RecordError, "1-D or 2-D"),
         (
             lambda: psd(np.ones(300), None, times=np.r_[np.arange(299), 299.5]),
@@ -333,19 +333,19 @@ def test_peaks_against_exact_sampled_probabilities_and_cartwright_longuet_higgin
         ),
         (lambda: psd(np.ones(300), 2.0, times=np.arange(300.0)), RecordError, "disagrees"),
         (lambda: csd(np.ones(300), np.ones(299), 1.0), RecordError, "same shape"),
-        (lambda: plan_record(1.5, 0.1), InputError, "random_error=1.5"),
-        (lambda: correlation(np.ones(10), max_lag=50), InputError, "max_lag=50"),
+        (lambda: plan_record(1.5, 0.1), InputError, "random_error = 1.5"),
+        (lambda: correlation(np.ones(10), max_lag=50), InputError, "max_lag = 50"),
         (lambda: crossing_counts(np.ones(10), [np.inf], 1.0), InputError, "levels"),
         (lambda: psd(np.ones(300) * 1j, 1.0), RecordError, "complex"),
         (lambda: psd(["a"] * 300, 1.0), RecordError, "numeric"),
-        (lambda: psd(np.ones(4096), 1.0, resolution="a"), InputError, "resolution='a'"),
-        (lambda: psd(np.ones(4096), 1.0, overlap="a"), InputError, "overlap='a'"),
+        (lambda: psd(np.ones(4096), 1.0, resolution="a"), InputError, "resolution = 'a'"),
+        (lambda: psd(np.ones(4096), 1.0, overlap="a"), InputError, "overlap = 'a'"),
         (lambda: psd(np.ones(4096), 1.0, window="nope"), InputError, "window='nope'"),
-        (lambda: correlation(np.ones(10), max_lag="a"), InputError, "max_lag='a'"),
-        (lambda: crossing_counts(np.ones(10), ["a"], 1.0), InputError, "levels="),
-        (lambda: plan_record(0.1, 0.1, sample_rate=-1), InputError, "sample_rate=-1"),
-        (lambda: plan_record(0.1, 0.1, peak_bandwidth=0), InputError, "peak_bandwidth=0"),
-        (lambda: effective_averages(0, 256, 128), InputError, "n_segments=0"),
+        (lambda: correlation(np.ones(10), max_lag="a"), InputError, "max_lag = 'a'"),
+        (lambda: crossing_counts(np.ones(10), ["a"], 1.0), InputError, "levels = "),
+        (lambda: plan_record(0.1, 0.1, sample_rate=-1), InputError, "sample_rate = -1"),
+        (lambda: plan_record(0.1, 0.1, peak_bandwidth=0), InputError, "peak_bandwidth = 0"),
+        (lambda: effective_averages(0, 256, 128), InputError, "n_segments = 0"),
     ],
 )
 def test_bad_records_raise_named_errors(call, error, match):
@@ -397,3 +397,23 @@ def test_confidence_bounds_of_dc_and_nyquist_bins_have_half_the_degrees_of_freed
         covered = np.mean((lo * est <= truth) & (truth <= hi * est))
         # 95 % bounds; binomial standard error sqrt(0.95 0.05 / 4000) = 0.34 %, 4 sigma
         assert covered == pytest.approx(0.95, abs=4 * math.sqrt(0.95 * 0.05 / 4000))
+
+
+def test_welch_options_are_one_keyword_set_and_unknown_keywords_are_refused():
+    rng = np.random.default_rng(3)
+    x, y = rng.standard_normal((2, 4096))
+    est = psd(x, 1.0)
+    # the defaults of WelchOptions are scipy.signal.welch's
+    assert (est.attrs["window"], est.attrs["segment_length"]) == ("hann", 256)
+    assert (est.attrs["overlap_samples"], est.attrs["detrend"]) == (128, "constant")
+    same = {"segment_length": 512, "overlap": 0.25, "detrend": False, "window": "hamming"}
+    gamma = coherence(x, y, 1.0, **same)
+    assert gamma.attrs["segment_length"] == csd(x, y, 1.0, **same).attrs["segment_length"] == 512
+    assert psd(x, 1.0, **same).attrs["detrend"] == "False"
+    with pytest.raises(TypeError, match=r"psd\(\) got an unexpected keyword argument "
+                       r"'resolutoin' \(did you mean 'resolution'\?\)"):
+        psd(x, 1.0, resolutoin=0.1)
+    with pytest.raises(TypeError, match=r"coherence\(\) got an unexpected keyword argument"):
+        coherence(x, y, 1.0, nperseg=256)
+    with pytest.raises(InputError, match="detrend = 0: allowed values are 'constant', 'linear'"):
+        psd(x, 1.0, detrend=0)

@@ -17,8 +17,9 @@ averages); the cross-spectrum magnitude (eq. 9.32) and the coherence (eq. 9.73).
 
 from __future__ import annotations
 
+import difflib
 import math
-from typing import Literal
+from typing import Literal, TypedDict, Unpack, get_args
 
 import numpy as np
 import scipy.signal
@@ -27,12 +28,59 @@ import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
-from rotorrandom.spectra._checks import _FREQUENCY_UNITS, FrequencyUnit, _check_option, _positive
+from rotorrandom.options import FrequencyUnit, check_option
+from rotorrandom.quantities import check_integer, check_number
 
-__all__ = ["coherence", "csd", "effective_averages", "psd"]
+__all__ = ["WelchOptions", "coherence", "csd", "effective_averages", "psd"]
 
-Detrend = Literal["constant", "linear", False]
-_DETRENDS: tuple[object, ...] = ("constant", "linear", False)
+Detrend = Literal["constant", "linear", False]  # TODO(options): not in rotorrandom.options
+"""Per-segment detrending of scipy.signal.welch (``False``: none)."""
+
+
+class WelchOptions(TypedDict, total=False):
+    """Keyword options that :func:`psd`, :func:`csd` and :func:`coherence` share.
+
+    The parameter set of ``scipy.signal.welch``, with the record's sampling; each
+    is optional, with the default given here.
+
+    Attributes
+    ----------
+    resolution : float or None
+        Wanted frequency spacing ``d omega`` (rad per unit time); sets the segment
+        length ``ceil(2 pi fs / d omega)``. Give it or ``segment_length``, not both.
+    segment_length : int or None
+        Samples per Welch segment (default 256, as in ``scipy.signal.welch``).
+    window : str
+        Window name for ``scipy.signal.get_window`` (default ``"hann"``, as scipy).
+    overlap : float
+        Fraction of a segment shared with the next, in [0, 1) (default 0.5, as scipy).
+    detrend : {"constant", "linear", False}
+        Per-segment detrending (default ``"constant"``, as scipy).
+    times : array_like or None
+        Sample times instead of ``sample_rate``; they must be uniform (else
+        :class:`~rotorrandom.errors.RecordError`). Default None.
+    frequency_unit : {"rad/s", "per rev"}
+        Label of the angular frequency (default ``"rad/s"``).
+    """
+
+    resolution: float | None
+    segment_length: int | None
+    window: str
+    overlap: float
+    detrend: Detrend
+    times: object
+    frequency_unit: FrequencyUnit
+
+
+_WELCH_DEFAULTS: WelchOptions = {
+    "resolution": None,
+    "segment_length": None,
+    "window": "hann",
+    "overlap": 0.5,
+    "detrend": "constant",
+    "times": None,
+    "frequency_unit": "rad/s",
+}
 
 
 # ----------------------------------------------------------------------- Welch setup
@@ -40,12 +88,10 @@ def _segment_length(n: int, fs: float, resolution: float | None, segment_length:
     if resolution is not None and segment_length is not None:
         raise InputError("give resolution or segment_length, not both")
     if resolution is not None:
-        res = _positive("resolution", resolution)
+        res = check_number("resolution", resolution, minimum=0.0, minimum_open=True)
         nseg = math.ceil(2.0 * math.pi * fs / res - 1e-9)
     elif segment_length is not None:
-        nseg = int(segment_length)
-        if nseg != segment_length or nseg < 2:
-            raise InputError(f"segment_length={segment_length!r} must be an integer >= 2")
+        nseg = check_integer("segment_length", segment_length, minimum=2)
     else:
         nseg = 256  # scipy.signal.welch's default
     if nseg > n:
@@ -63,12 +109,7 @@ def _segment_length(n: int, fs: float, resolution: float | None, segment_length:
 
 
 def _overlap_samples(nseg: int, overlap: float) -> int:
-    try:
-        ov = float(overlap)
-    except (TypeError, ValueError):
-        ov = math.nan
-    if not 0.0 <= ov < 1.0:
-        raise InputError(f"overlap={overlap!r} must be a number in [0, 1)")
+    ov = check_number("overlap", overlap, minimum=0.0, maximum=1.0, maximum_open=True)
     return math.floor(ov * nseg)
 
 
@@ -78,7 +119,7 @@ def _window(window: object, length: int) -> np.ndarray:
         return scipy.signal.get_window(window, length)
     except (TypeError, ValueError) as exc:
         raise InputError(
-            f"window={window!r} is not a scipy.signal.get_window window ({exc})"
+            f"window = {window!r}: allowed is a scipy.signal.get_window window ({exc})"
         ) from None
 
 
@@ -110,9 +151,7 @@ def effective_averages(
     """
     w = _window(window, segment_length)
     step = segment_length - overlap_samples
-    k = int(n_segments)
-    if k != n_segments or k < 1:
-        raise InputError(f"n_segments={n_segments!r} must be an integer >= 1")
+    k = check_integer("n_segments", n_segments, minimum=1)
     total = 1.0
     energy = float(np.sum(w**2))
     for j in range(1, k):  # only lags with overlap contribute (a few terms)
@@ -124,14 +163,6 @@ def effective_averages(
     return k / total
 
 
-def _welch_setup(x: np.ndarray, fs: float, resolution, segment_length, overlap, window) -> dict:
-    nseg = _segment_length(x.shape[-1], fs, resolution, segment_length)
-    nover = _overlap_samples(nseg, overlap)
-    _window(window, nseg)  # an unknown window is an InputError before scipy sees it
-    k = 1 + (x.shape[-1] - nseg) // (nseg - nover)
-    return {"nperseg": nseg, "noverlap": nover, "segments": k}
-
-
 def _two_sided(f: np.ndarray, g: np.ndarray, nseg: int) -> np.ndarray:
     """scipy one-sided per Hz -> two-sided per rad (DC and even Nyquist not doubled)."""
     factor = np.full(f.shape, 1.0 / (4.0 * np.pi))
@@ -141,38 +172,63 @@ def _two_sided(f: np.ndarray, g: np.ndarray, nseg: int) -> np.ndarray:
     return g * factor
 
 
-def _attrs(
-    frequency_unit: str,
-    units: str,
-    setup: dict,
-    window: str,
-    fs: float,
-    nd: float,
-    detrend: object,
-    rows: int,
-) -> dict:
-    return {
+def _welch_options(function: str, given: dict) -> WelchOptions:
+    """``given`` over the defaults; an unknown keyword is a TypeError, as Python's own."""
+    for key in given:
+        if key not in _WELCH_DEFAULTS:
+            near = difflib.get_close_matches(key, list(_WELCH_DEFAULTS), n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise TypeError(f"{function}() got an unexpected keyword argument {key!r}{hint}")
+    return {**_WELCH_DEFAULTS, **given}  # type: ignore[typeddict-item]
+
+
+def _welch(
+    records: tuple[np.ndarray, ...], sample_rate: float | None, units: str, options: WelchOptions
+) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Checked Welch estimate, two-sided in omega: the PSD of one record, the CSD of two.
+
+    Returns ``omega``, the estimate, and the attrs every estimate carries.
+    """
+    x = records[0]
+    window, detrend = options["window"], options["detrend"]
+    frequency_unit = options["frequency_unit"]
+    fs = _check_rate(sample_rate, options["times"], x.shape[-1])
+    _check_detrend(detrend)
+    check_option("frequency_unit", frequency_unit, FrequencyUnit)
+    nseg = _segment_length(x.shape[-1], fs, options["resolution"], options["segment_length"])
+    nover = _overlap_samples(nseg, options["overlap"])
+    _window(window, nseg)  # an unknown window is an InputError before scipy sees it
+    segments = 1 + (x.shape[-1] - nseg) // (nseg - nover)
+    estimator = scipy.signal.welch if len(records) == 1 else scipy.signal.csd
+    f, g = estimator(
+        *records, fs=fs, window=window, nperseg=nseg, noverlap=nover, detrend=detrend, axis=-1
+    )
+    nd = x.shape[0] * effective_averages(segments, nseg, nover, window)
+    attrs = {
         "sides": "two",
         "frequency_unit": frequency_unit,
         "units": units,
         "estimator": "Welch (scipy.signal), converted to two-sided in omega",
         "window": window,
         "detrend": str(detrend),
-        "segment_length": setup["nperseg"],
-        "overlap_samples": setup["noverlap"],
-        "segments_per_record": setup["segments"],
-        "records": rows,
+        "segment_length": nseg,
+        "overlap_samples": nover,
+        "segments_per_record": segments,
+        "records": x.shape[0],
         "sample_rate": fs,
-        "resolution": 2.0 * math.pi * fs / setup["nperseg"],
+        "resolution": 2.0 * math.pi * fs / nseg,
         "effective_averages": nd,
         "random_error": 1.0 / math.sqrt(nd),
     }
+    return 2.0 * np.pi * f, _two_sided(f, g.mean(axis=0), nseg), attrs
 
 
 def _check_detrend(detrend: object) -> object:
-    if detrend not in _DETRENDS:
+    # not options.check_option: it refuses every bool, and False is one of these words
+    allowed = get_args(Detrend)
+    if detrend is not False and not (isinstance(detrend, str) and detrend in allowed):
         raise InputError(
-            f"detrend={detrend!r} is not allowed; allowed: 'constant', 'linear', False"
+            f"detrend = {detrend!r}: allowed values are {', '.join(map(repr, allowed))}"
         )
     return detrend
 
@@ -182,15 +238,9 @@ def psd(
     record: object,
     sample_rate: float | None,
     *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
     confidence: float = 0.95,
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
     quantity_unit: str = "1",
+    **options: Unpack[WelchOptions],
 ) -> xr.DataArray:
     """Two-sided PSD in angular frequency from a sampled record (Welch).
 
@@ -201,26 +251,13 @@ def psd(
     sample_rate : float
         Samples per unit time (per second, or per radian of azimuth). May be None
         when ``times`` are given.
-    resolution : float, optional
-        Wanted frequency spacing ``d omega`` (rad per unit time); sets the segment
-        length ``ceil(2 pi fs / d omega)``. Alternatively ``segment_length`` (samples);
-        default 256 as in ``scipy.signal.welch``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window`` (default ``"hann"``, as scipy).
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1) (default 0.5, as scipy).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
     confidence : float
         Level of the chi-square bounds (Bendat & Piersol eq. 8.159).
-    times : array_like, optional
-        Sample times; they must be uniform (else :class:`RecordError`).
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
     quantity_unit : str
         Unit of the recorded quantity, for the ``units`` attr.
+    **options
+        :class:`WelchOptions`: ``resolution``, ``segment_length``, ``window``,
+        ``overlap``, ``detrend``, ``times``, ``frequency_unit``.
 
     Returns
     -------
@@ -237,42 +274,18 @@ def psd(
         NaN or inf samples, non-uniform ``times``, or a record shorter than one
         segment of the asked resolution.
     """
-    x = _check_record(record)
-    fs = _check_rate(sample_rate, times, x.shape[-1])
-    _check_detrend(detrend)
-    _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
-    setup = _welch_setup(x, fs, resolution, segment_length, overlap, window)
-    f, g = scipy.signal.welch(
-        x,
-        fs=fs,
-        window=window,
-        nperseg=setup["nperseg"],
-        noverlap=setup["noverlap"],
-        detrend=detrend,
-        axis=-1,
-    )
-    s = _two_sided(f, g.mean(axis=0), setup["nperseg"])
-    nd = x.shape[0] * effective_averages(
-        setup["segments"], setup["nperseg"], setup["noverlap"], window
-    )
+    welch = _welch_options("psd", options)
+    frequency_unit = welch["frequency_unit"]
+    psd_units = f"({quantity_unit})^2/({frequency_unit})"
+    omega, s, attrs = _welch((_check_record(record),), sample_rate, psd_units, welch)
+    nd = attrs["effective_averages"]
     # DC (and an even segment's Nyquist) bin of real data: chi-square with half the
     # degrees of freedom of the other bins (its periodogram has no imaginary part)
     dof = np.full(s.shape, 2.0 * nd)
     dof[0] = nd
-    if setup["nperseg"] % 2 == 0:
+    if attrs["segment_length"] % 2 == 0:
         dof[-1] = nd
     lower, upper = _chi2_bounds(s, dof, confidence)
-    omega = 2.0 * np.pi * f
-    attrs = _attrs(
-        frequency_unit,
-        f"({quantity_unit})^2/({frequency_unit})",
-        setup,
-        window,
-        fs,
-        nd,
-        detrend,
-        x.shape[0],
-    )
     attrs["confidence"] = confidence
     attrs["quantity_unit"] = quantity_unit
     return xr.DataArray(
@@ -292,26 +305,17 @@ def _chi2_bounds(
     s: np.ndarray, dof: np.ndarray, confidence: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Chi-square bounds ``dof S / chi2(1 -+ alpha/2, dof)`` (Bendat & Piersol eq. 8.159)."""
-    if not 0.0 < float(confidence) < 1.0:
-        raise InputError(f"confidence={confidence!r} must be in (0, 1)")
-    alpha = 1.0 - float(confidence)
+    level = check_number(
+        "confidence", confidence, minimum=0.0, maximum=1.0, minimum_open=True, maximum_open=True
+    )
+    alpha = 1.0 - level
     lower = dof * s / scipy.stats.chi2.ppf(1.0 - alpha / 2.0, dof)
     upper = dof * s / scipy.stats.chi2.ppf(alpha / 2.0, dof)
     return lower, upper
 
 
 def csd(
-    x: object,
-    y: object,
-    sample_rate: float | None,
-    *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
+    x: object, y: object, sample_rate: float | None, **options: Unpack[WelchOptions]
 ) -> xr.DataArray:
     """Two-sided cross-spectrum ``S_xy(omega) = E[X*(omega) Y(omega)]`` (eq. 2.1.6, 2.1.11).
 
@@ -324,20 +328,8 @@ def csd(
         Records of equal shape (1-D, or 2-D realisations x time, pooled).
     sample_rate : float
         Samples per unit time (None if ``times`` given).
-    resolution : float, optional
-        Frequency spacing ``d omega`` (rad per unit time); or ``segment_length``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window``.
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
-    times : array_like, optional
-        Sample times, checked for uniform spacing.
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
+    **options
+        :class:`WelchOptions`, as for :func:`psd`.
 
     Returns
     -------
@@ -349,44 +341,15 @@ def csd(
     xa, ya = _check_record(x, "x"), _check_record(y, "y")
     if xa.shape != ya.shape:
         raise RecordError(f"x and y must have the same shape; got {xa.shape} and {ya.shape}")
-    fs = _check_rate(sample_rate, times, xa.shape[-1])
-    _check_detrend(detrend)
-    _check_option("frequency_unit", frequency_unit, _FREQUENCY_UNITS)
-    setup = _welch_setup(xa, fs, resolution, segment_length, overlap, window)
-    f, g = scipy.signal.csd(
-        xa,
-        ya,
-        fs=fs,
-        window=window,
-        nperseg=setup["nperseg"],
-        noverlap=setup["noverlap"],
-        detrend=detrend,
-        axis=-1,
-    )
-    s = _two_sided(f, g.mean(axis=0), setup["nperseg"])
-    nd = xa.shape[0] * effective_averages(
-        setup["segments"], setup["nperseg"], setup["noverlap"], window
-    )
-    attrs = _attrs(
-        frequency_unit, f"1/({frequency_unit})", setup, window, fs, nd, detrend, xa.shape[0]
-    )
+    welch = _welch_options("csd", options)
+    omega, s, attrs = _welch((xa, ya), sample_rate, f"1/({welch['frequency_unit']})", welch)
     return xr.DataArray(
-        s, dims=("omega",), coords={"omega": 2.0 * np.pi * f}, name="csd", attrs=attrs
+        s, dims=("omega",), coords={"omega": omega}, name="csd", attrs=attrs
     )
 
 
 def coherence(
-    x: object,
-    y: object,
-    sample_rate: float | None,
-    *,
-    resolution: float | None = None,
-    segment_length: int | None = None,
-    window: str = "hann",
-    overlap: float = 0.5,
-    detrend: Detrend = "constant",
-    times: object = None,
-    frequency_unit: FrequencyUnit = "rad/s",
+    x: object, y: object, sample_rate: float | None, **options: Unpack[WelchOptions]
 ) -> xr.DataArray:
     """Magnitude-squared coherence ``|S_xy|^2 / (S_xx S_yy)`` (pooled over realisations).
 
@@ -395,21 +358,9 @@ def coherence(
     x, y : array_like
         Records of equal shape.
     sample_rate : float
-        Samples per unit time (None if ``times`` given).
-    resolution : float, optional
-        Frequency spacing ``d omega`` (rad per unit time); or ``segment_length``.
-    segment_length : int, optional
-        Samples per Welch segment (default 256, as scipy).
-    window : str
-        Window name for ``scipy.signal.get_window``.
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1).
-    detrend : {"constant", "linear", False}
-        Per-segment detrending, as in scipy.
-    times : array_like, optional
-        Sample times, checked for uniform spacing.
-    frequency_unit : {"rad/s", "per rev"}
-        Label of the angular frequency.
+        As for :func:`csd`, with the same ``**options``.
+    **options
+        :class:`WelchOptions`.
 
     Returns
     -------
@@ -417,18 +368,10 @@ def coherence(
         Over ``omega``, with coordinate ``random_error`` = Bendat & Piersol eq. 9.73,
         ``sqrt(2) (1 - gamma^2) / (|gamma| sqrt(n_d))``.
     """
-    kw = {
-        "resolution": resolution,
-        "segment_length": segment_length,
-        "window": window,
-        "overlap": overlap,
-        "detrend": detrend,
-        "times": times,
-        "frequency_unit": frequency_unit,
-    }
-    sxy = csd(x, y, sample_rate, **kw)
-    sxx = psd(x, sample_rate, **kw)
-    syy = psd(y, sample_rate, **kw)
+    _welch_options("coherence", options)  # an unknown keyword names this function
+    sxy = csd(x, y, sample_rate, **options)
+    sxx = psd(x, sample_rate, **options)
+    syy = psd(y, sample_rate, **options)
     with np.errstate(invalid="ignore", divide="ignore"):
         gamma2 = np.abs(sxy.values) ** 2 / (sxx.values * syy.values)
         nd = sxy.attrs["effective_averages"]

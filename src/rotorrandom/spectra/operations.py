@@ -10,14 +10,10 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.spectra._checks import (
-    FrequencyUnit,
-    TailRule,
-    _frequency_label,
-    _omega_array,
-    _positive,
-)
-from rotorrandom.spectra.base import Spectrum, _rational_moment
+from rotorrandom.options import FrequencyUnit, TailRule
+from rotorrandom.quantities import check_number
+from rotorrandom.spectra._checks import _frequency_label, _omega_array
+from rotorrandom.spectra.base import Spectrum, _DerivedSpectrum, _rational_moment
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
 
@@ -37,7 +33,7 @@ def _fourier_dict(coefficients: object) -> dict[int, complex]:
         out = {k - kmax: complex(v) for k, v in enumerate(arr)}
     for k, v in out.items():
         if not (math.isfinite(v.real) and math.isfinite(v.imag)):
-            raise InputError(f"fourier_coefficients[{k}]={v!r} must be finite")
+            raise InputError(f"fourier_coefficients[{k}] = {v!r}: allowed is a finite number")
         if not np.isclose(out.get(-k, 0.0), v.conjugate(), rtol=1e-12, atol=1e-14 * abs(v)):
             raise InputError(
                 f"fourier_coefficients: c[{-k}] must be conj(c[{k}]) (a real modulation A(t)); "
@@ -46,7 +42,7 @@ def _fourier_dict(coefficients: object) -> dict[int, complex]:
     return out
 
 
-class ModulatedSpectrum(Spectrum):
+class ModulatedSpectrum(_DerivedSpectrum):
     """Time-averaged PSD of ``x(t) A(t)``, ``A = sum_k c_k exp(i k w0 t)`` (eq. A-3).
 
     Made by :func:`modulated`.
@@ -62,12 +58,9 @@ class ModulatedSpectrum(Spectrum):
     """
 
     def __init__(self, spectrum: Spectrum, coefficients: dict[int, complex], fundamental: float):
-        self.base = spectrum
-        self.fundamental = _positive("fundamental", fundamental)
+        super().__init__(spectrum, is_rational=False)  # cyclostationary: no shaping filter
+        self.fundamental = check_number("fundamental", fundamental, minimum=0.0, minimum_open=True)
         self.weights = {k: abs(c) ** 2 for k, c in coefficients.items() if c != 0}
-        self.frequency_unit = spectrum.frequency_unit
-        self.quantity_unit = spectrum.quantity_unit
-        self.decay = spectrum.decay
 
     def __repr__(self) -> str:
         return f"modulated({self.base!r}, harmonics={sorted(self.weights)})"
@@ -141,7 +134,7 @@ def modulated(
 
 
 # ------------------------------------------------------------------ linear response
-class ResponseSpectrum(Spectrum):
+class ResponseSpectrum(_DerivedSpectrum):
     """``S_y = |H(omega)|^2 S_x(omega)`` of a constant-parameter linear system (eq. 2.2.5).
 
     Made by :func:`response_spectrum`.
@@ -168,12 +161,13 @@ class ResponseSpectrum(Spectrum):
         quantity_unit: str,
         transfer_decay: float = 0.0,
     ):
+        super().__init__(
+            spectrum,
+            quantity_unit=quantity_unit,
+            is_rational=state_space is not None and spectrum.is_rational,
+        )
         self.transfer = transfer
-        self.base = spectrum
         self.state_space = state_space
-        self.frequency_unit = spectrum.frequency_unit
-        self.quantity_unit = quantity_unit
-        self.is_rational = state_space is not None and spectrum.is_rational
         self.decay = spectrum.decay + 2.0 * transfer_decay
         if self.is_rational:
             self.decay = 2.0 * self.shaping_filter().relative_degree()
@@ -241,7 +235,7 @@ def response_spectrum(
         return ResponseSpectrum(system.transfer, spectrum, (a, b, c, d), quantity_unit)
     if not callable(transfer_function):
         raise InputError("transfer_function must be callable omega -> H or an (a, b, c, d) tuple")
-    slope = _positive("transfer_decay", transfer_decay, allow_zero=True)
+    slope = check_number("transfer_decay", transfer_decay, minimum=0.0)
     return ResponseSpectrum(transfer_function, spectrum, None, quantity_unit, slope)
 
 
