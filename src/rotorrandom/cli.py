@@ -3,14 +3,25 @@
 Each sub-command lives in its own module ``rotorrandom.commands.<name>`` that
 defines a :mod:`click` command called ``command``; this group imports it only
 when that sub-command runs, so ``rotorrandom --help`` stays fast.
+
+The group runs each sub-command inside a
+:func:`rotorrandom.provenance.provenance_scope` holding the full command line,
+so that every NetCDF file the sub-command writes records it (and the text of
+the case files read).
 """
 
 from __future__ import annotations
 
 import importlib
 import importlib.util
+import shlex
 
 import click
+
+from rotorrandom.provenance import provenance_scope
+
+#: The program name written in the recorded command line (the installed script).
+PROGRAM = "rotorrandom"
 
 # sub-command -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
@@ -45,6 +56,17 @@ class LazyGroup(click.Group):
                 return None
             raise
         return module.command
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        """Keep the whole argument list (for the provenance) before click consumes it."""
+        ctx.meta["rotorrandom.argv"] = list(args)
+        return super().parse_args(ctx, args)
+
+    def invoke(self, ctx: click.Context):
+        """Run the sub-command inside a provenance scope holding the command line."""
+        argv = ctx.meta.get("rotorrandom.argv", [])
+        with provenance_scope(command=shlex.join([PROGRAM, *argv])):
+            return super().invoke(ctx)
 
     def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         rows = [(name, COMMANDS[name][1]) for name in self.list_commands(ctx)]

@@ -2,7 +2,14 @@
 
 A result file is never half-written: it is written to a temporary file in the
 target folder and then renamed over the target (``os.replace`` is atomic on
-POSIX and Windows within one file system).
+POSIX and Windows within one file system). The file gets the permissions any
+newly created file gets (``0o666`` less the umask, so 0644 under umask 022),
+not the 0600 of the temporary file.
+
+Every NetCDF file carries its provenance as global attributes
+(:func:`rotorrandom.provenance.global_attrs`: ``Conventions``, ``date_created``,
+``rotorrandom_version``, ``history`` and, when a ``rotorrandom`` command writes
+it, ``command`` and the case file text).
 """
 
 from __future__ import annotations
@@ -10,12 +17,30 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
+from rotorrandom.provenance import PROVENANCE_KEYS, global_attrs
+
 __all__ = ["atomic_path", "load_dataset", "save_dataset", "save_figure"]
+
+
+_UMASK_LOCK = threading.Lock()
+
+
+def _umask() -> int:
+    """The process umask, read without changing it where the OS allows (Linux)."""
+    with contextlib.suppress(OSError, ValueError), open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    with _UMASK_LOCK:  # elsewhere: set and restore at once (no file is created between)
+        mask = os.umask(0o077)
+        os.umask(mask)
+    return mask
 
 
 @contextlib.contextmanager
@@ -31,6 +56,8 @@ def atomic_path(path: str | os.PathLike[str]):
     ------
     pathlib.Path
         Where to write. On an exception it is removed and ``path`` is untouched.
+        On success it gets the mode of a new file (``0o666 & ~umask``) and
+        replaces ``path``.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -39,6 +66,7 @@ def atomic_path(path: str | os.PathLike[str]):
     tmp_path = Path(tmp)
     try:
         yield tmp_path
+        os.chmod(tmp_path, 0o666 & ~_umask())
         os.replace(tmp_path, target)
     except BaseException:
         tmp_path.unlink(missing_ok=True)
@@ -71,7 +99,13 @@ def _clean_attrs(ds: xr.Dataset) -> xr.Dataset:
 
 
 def save_dataset(ds: xr.Dataset | xr.DataArray, path: str | os.PathLike[str]) -> Path:
-    """Write a Dataset to NetCDF (h5netcdf engine) atomically.
+    """Write a Dataset to NetCDF (h5netcdf engine) atomically, with its provenance.
+
+    The global attributes get :func:`rotorrandom.provenance.global_attrs`
+    (``Conventions``, ``date_created``, ``rotorrandom_version``, ``history``, and
+    inside a ``rotorrandom`` command its command line and case text), replacing
+    any provenance the Dataset carried from an earlier step (its ``history`` is
+    extended). ``ds`` itself is not changed.
 
     Complex variables are stored with h5netcdf's ``invalid_netcdf=True`` (readable
     by h5netcdf and h5py, not by the netCDF-C library), as the xarray docs advise.
@@ -91,6 +125,8 @@ def save_dataset(ds: xr.Dataset | xr.DataArray, path: str | os.PathLike[str]) ->
     if isinstance(ds, xr.DataArray):
         ds = ds.to_dataset(name=ds.name or "data")
     ds = _clean_attrs(ds)
+    own = {k: v for k, v in ds.attrs.items() if k not in PROVENANCE_KEYS}
+    ds.attrs = {**own, **global_attrs(ds.attrs)}
     kwargs = {"invalid_netcdf": True} if _has_complex(ds) else {}
     with atomic_path(path) as tmp:
         ds.to_netcdf(tmp, engine="h5netcdf", **kwargs)

@@ -40,6 +40,7 @@ import pydantic
 from pydantic import BaseModel, ConfigDict
 
 from rotorrandom.errors import CaseError
+from rotorrandom.provenance import record_case
 
 __all__ = [
     "PACKAGED_CASES",
@@ -98,6 +99,9 @@ def resolve_case(case: str | os.PathLike[str]) -> Path:
 def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     """Read a TOML file into a dict, with a CaseError naming the file on failure.
 
+    Inside a ``rotorrandom`` command its text is recorded
+    (:func:`rotorrandom.provenance.record_case`) for the files the command writes.
+
     Parameters
     ----------
     path : path-like
@@ -117,9 +121,11 @@ def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     except OSError as exc:
         raise CaseError(f"{path}: cannot be read: {exc.strerror}") from None
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise CaseError(f"{path}: not valid TOML: {exc}") from None
+    record_case(path, text)  # for the provenance of the files written after
+    return data
 
 
 def _model_at(model: type[BaseModel], loc: tuple[Any, ...]) -> type[BaseModel] | None:

@@ -1,0 +1,129 @@
+"""Every NetCDF file a command writes: provenance, CF units, permissions (issue 10, item 6).
+
+Each command that writes NetCDF runs once (small settings) through click's
+``CliRunner`` under umask 022; every ``.nc`` it wrote is opened with xarray and
+checked for ``Conventions``, the provenance attributes, a ``units`` attribute
+that UDUNITS-2 (``cf_units``) parses on every coordinate and variable, and mode
+0644. Written against the command-line interface only (names and options).
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import stat
+from pathlib import Path
+
+import cf_units
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from rotorrandom import __version__
+from rotorrandom.cli import main
+
+TINY_SWEEP = """\
+[sweep]
+model = "flapping"
+description = "tiny sweep of the output test"
+
+[grid]
+lock_number = [4.0]
+advance_ratio = [0.0, 0.2]
+bandwidth = [0.5]
+method = ["harmonic", "variance"]
+
+[fixed]
+omega_max = 2.0
+omega_points = 9
+"""
+
+# name -> argument list after the sub-command; "{out}" and "{tmp}" are filled in
+RUNS: dict[str, list[str]] = {
+    "spectrum": ["spectrum", "--out", "{out}"],
+    "figure2": ["figure2", "--out", "{out}", "--no-simulation", "--sweep-points", "3"],
+    "modes": ["modes", "--out", "{out}", "--elements", "4", "--speeds", "3"],
+    "bending": ["bending", "--out", "{out}", "--elements", "4"],
+    "approximations": ["approximations", "--out", "{out}", "--elements", "4", "--max-modes", "2"],
+    "rig": ["rig", "--out", "{out}", "--revolutions", "32", "--no-figure"],
+    "analyze": ["analyze", "{tmp}/rig/records.nc", "--out", "{out}", "--bootstrap", "0",
+                "--resolution", "0.25"],
+    "sweep": ["sweep", "{tmp}/sweep.toml", "--out", "{out}", "--workers", "0", "--no-progress"],
+}
+# commands whose inputs are a case file (packaged by default, or given)
+WITH_CASE = {"modes", "bending", "approximations", "rig", "analyze", "sweep"}
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory) -> dict[str, tuple[list[str], Path]]:
+    """Run every command once under umask 022; name -> (arguments, output folder)."""
+    tmp = tmp_path_factory.mktemp("outputs")
+    (tmp / "sweep.toml").write_text(TINY_SWEEP)
+    runner = CliRunner()
+    old = os.umask(0o022)
+    try:
+        done = {}
+        for name, template in RUNS.items():  # rig before analyze
+            args = [a.format(out=tmp / name, tmp=tmp) for a in template]
+            result = runner.invoke(main, args, catch_exceptions=False)
+            assert result.exit_code == 0, f"{name}: {result.output}"
+            done[name] = (args, tmp / name)
+    finally:
+        os.umask(old)
+    return done
+
+
+def _datasets(outputs, name):
+    args, out = outputs[name]
+    files = sorted(out.rglob("*.nc"))
+    assert files, f"{name} wrote no NetCDF file"
+    for path in files:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            yield args, path, ds
+
+
+def _parses(unit: str) -> bool:
+    try:
+        cf_units.Unit(unit)
+    except ValueError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_provenance_attributes(outputs, name):
+    for args, path, ds in _datasets(outputs, name):
+        attrs = ds.attrs
+        assert attrs["Conventions"] == "CF-1.10", path
+        assert attrs["rotorrandom_version"] == __version__
+        assert attrs["command"] == shlex.join(["rotorrandom", *args])
+        created = np.datetime64(attrs["date_created"].removesuffix("Z"))
+        assert abs(np.datetime64("now") - created) < np.timedelta64(15, "m")
+        assert attrs["history"].splitlines()[-1] == f"{attrs['date_created']} {attrs['command']}"
+        if name in WITH_CASE:
+            case_file = Path(attrs["case_file"].splitlines()[0])
+            assert case_file.is_file()
+            assert attrs["case"].startswith(("# case file:", case_file.read_text()))
+        else:
+            assert "case_file" not in attrs
+            assert attrs["command"] in attrs["case"]
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_units_on_every_coordinate_and_variable(outputs, name):
+    for _, path, ds in _datasets(outputs, name):
+        for var_name, var in ds.variables.items():
+            if var.dtype.kind in "OSU" and var_name in ds.coords:
+                continue  # a label coordinate (method, channel, ...) has no unit
+            unit = var.attrs.get("units")
+            assert unit is not None, f"{path.name}: {var_name} has no units"
+            assert _parses(str(unit)), f"{path.name}: {var_name} units {unit!r} (UDUNITS-2)"
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_files_respect_the_umask(outputs, name):
+    files = [p for p in outputs[name][1].rglob("*") if p.is_file()]
+    assert files
+    for path in files:
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
