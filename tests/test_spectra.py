@@ -87,7 +87,7 @@ def test_sum_and_scaling():
         -1.0 * s1
     # a factor that changes the quantity (m/s over a speed -> rad) relabels it
     angle = ScaledSpectrum(FirstOrder(1.0, quantity_unit="m/s"), 0.01, quantity_unit="rad")
-    assert angle.units == "(rad)^2/(per rev)"
+    assert angle.units == "rad2"  # rad^2 per (rad/rev), UDUNITS (rotorrandom.units)
     assert angle.variance() == pytest.approx(0.01 * math.pi, rel=1e-14)
     # the zero process has zero moments, also where the base moment diverges (not 0 * inf)
     assert (0.0 * s1).moment(2) == 0.0

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.special
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.methods import flapping_variance
 
@@ -73,9 +74,11 @@ def flapping_crossing_rate(equation, alpha_spectrum, level, *, azimuth_steps: in
     azimuth = cov["azimuth"].values
     da = xr.DataArray(
         rate,
-        coords={"level": a[:, 0], "azimuth": azimuth},
+        coords={"level": ("level", a[:, 0], {"units": "rad"}),
+                "azimuth": ("azimuth", azimuth, {"units": "rad"})},
         dims=("level", "azimuth"),
-        attrs={"units": "per rad of azimuth", "long_name": "expected up-crossing rate"},
+        attrs={"units": units.rate("per rev"),
+               "long_name": "expected up-crossing rate [per rad of azimuth]"},
     )
     # trapezoid on a uniform periodic grid (spectrally accurate) -> plain mean
     mean = da.mean("azimuth") if not np.isclose(azimuth[-1] - azimuth[0], 2 * np.pi) else (

@@ -21,6 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.equation import FlappingEquation
 from rotorrandom.flapping.methods import flapping_psd, flapping_variance, simulation_estimates
@@ -116,21 +117,27 @@ def figure2_dataset(
         if progress is not None:
             progress(f"panel {panel} done")
     exact = variance[:, methods.index("harmonic")][:, None]
-    coords = {"panel": panels, "method": methods, "omega": omega}
+    coords = {"panel": panels, "method": methods,
+              "omega": ("omega", omega, units.frequency_attrs("per rev"))}
     ds = xr.Dataset(
         {
-            "psd": (("panel", "method", "omega"), psd, {"sides": "two",
-                    "frequency_unit": "per rev", "units": "rad^2 per (rad/rev)"}),
-            "psd_lower": (("panel", "omega"), lower, {"long_name": "simulation 95% band"}),
-            "psd_upper": (("panel", "omega"), upper, {"long_name": "simulation 95% band"}),
-            "variance": (("panel", "method"), variance, {"units": "rad^2"}),
-            "variance_standard_error": (("panel", "method"), variance_se, {"units": "rad^2"}),
+            "psd": (("panel", "method", "omega"), psd, units.spectrum_attrs("rad", "per rev")),
+            "psd_lower": (("panel", "omega"), lower, {**units.spectrum_attrs("rad", "per rev"),
+                          "long_name": "simulation 95% band"}),
+            "psd_upper": (("panel", "omega"), upper, {**units.spectrum_attrs("rad", "per rev"),
+                          "long_name": "simulation 95% band"}),
+            "variance": (("panel", "method"), variance, {"units": units.power("rad", 2)}),
+            "variance_standard_error": (("panel", "method"), variance_se,
+                                        {"units": units.power("rad", 2)}),
             "variance_error": (("panel", "method"), variance / exact - 1.0,
-                               {"long_name": "relative error against the exact variance"}),
-            "negative_values": ("panel", negative,
-                                {"long_name": "grid points where the report method gives S < 0"}),
-            "damping_amplitude": ("panel", [FIGURE2_PANELS[k][0] for k in panels]),
-            "input_bandwidth": ("panel", [FIGURE2_PANELS[k][1] for k in panels]),
+                               {"units": units.DIMENSIONLESS,
+                                "long_name": "relative error against the exact variance"}),
+            "negative_values": ("panel", negative, {"units": units.DIMENSIONLESS,
+                                "long_name": "grid points where the report method gives S < 0"}),
+            "damping_amplitude": ("panel", [FIGURE2_PANELS[k][0] for k in panels],
+                                  {"units": units.DIMENSIONLESS}),
+            "input_bandwidth": ("panel", [FIGURE2_PANELS[k][1] for k in panels],
+                                units.frequency_attrs("per rev")),
         },
         coords=coords,
         attrs={"title": "Report Figure 2, reproduced with the exact answer",
@@ -234,11 +241,15 @@ def advance_ratio_sweep(
     ds = xr.Dataset(
         {"rms": (("advance_ratio", "method"), np.sqrt(np.where(variance > 0, variance, np.nan)),
                  {"units": "rad"}),
-         "variance": (("advance_ratio", "method"), variance, {"units": "rad^2"})},
-        coords={"advance_ratio": mus, "method": list(methods)},
+         "variance": (("advance_ratio", "method"), variance, {"units": units.power("rad", 2)})},
+        coords={"advance_ratio": ("advance_ratio", mus, {"units": units.DIMENSIONLESS,
+                                                         "long_name": "advance ratio mu"}),
+                "method": list(methods)},
         attrs={"lock_number": float(lock_number), "stability_boundary": boundary},
     )
     if "harmonic" in methods:
         exact = ds["variance"].sel({"method": "harmonic"})
         ds["variance_error"] = ds["variance"] / exact - 1.0
+        ds["variance_error"].attrs = {"units": units.DIMENSIONLESS,
+                                      "long_name": "relative error against the exact variance"}
     return ds

@@ -25,6 +25,7 @@ import numpy as np
 import scipy.integrate
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.equation import FlappingEquation
 from rotorrandom.flapping.report_method import solve_report_method
@@ -103,14 +104,12 @@ def constant_psd(equation: FlappingEquation, alpha_spectrum, omega: np.ndarray) 
 def _dataarray(values, omega, method: str, **attrs) -> xr.DataArray:
     return xr.DataArray(
         values,
-        coords={"omega": omega},
+        coords={"omega": ("omega", omega, units.frequency_attrs("per rev"))},
         dims="omega",
         name="flapping_psd",
         attrs={
-            "long_name": "time-averaged PSD of flapping angle beta",
-            "units": "rad^2 per (rad/rev)",
-            "sides": "two",
-            "frequency_unit": "per rev",
+            **units.spectrum_attrs("rad", "per rev",
+                                   long_name="time-averaged PSD of flapping angle beta"),
             "method": method,
             **attrs,
         },

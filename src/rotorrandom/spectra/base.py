@@ -11,6 +11,7 @@ import numpy as np
 import scipy.integrate
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.spectra._checks import QUAD_RTOL, _omega_array, _positive
 from rotorrandom.spectra.filters import ShapingFilter, _spectral_factor
@@ -59,7 +60,7 @@ class Spectrum(ABC):
     @property
     def units(self) -> str:
         """Units of the PSD values."""
-        return f"({self.quantity_unit})^2/({self.frequency_unit})"
+        return units.spectrum(self.quantity_unit, self.frequency_unit)
 
     # -- moments
     def _exact_moment(self, order: float, cutoff: float | None) -> float | None:
@@ -154,15 +155,13 @@ class Spectrum(ABC):
         return xr.DataArray(
             self(w),
             dims=("omega",),
-            coords={"omega": ("omega", w, {"units": self.frequency_unit})},
+            coords={"omega": ("omega", w, units.frequency_attrs(self.frequency_unit))},
             name="psd",
             attrs={
-                "sides": "two",
-                "frequency_unit": self.frequency_unit,
-                "units": self.units,
+                **units.spectrum_attrs(self.quantity_unit, self.frequency_unit, long_name=(
+                    "two-sided power spectral density in angular frequency")),
                 "quantity_unit": self.quantity_unit,
                 "spectrum": repr(self),
-                "long_name": "two-sided power spectral density in angular frequency",
             },
         )
 

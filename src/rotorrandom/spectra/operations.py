@@ -9,6 +9,7 @@ from collections.abc import Callable
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.spectra._checks import (
     FrequencyUnit,
@@ -283,12 +284,11 @@ def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None)
         qunit = str(da.attrs.get("quantity_unit", "1"))
         out = 4.0 * np.pi * da
         bounds = {k: 4.0 * np.pi * da[k] for k in ("lower", "upper") if k in da.coords}
-        out = out.assign_coords(bounds).rename(omega="frequency").assign_coords(frequency=f)
+        out = out.assign_coords(bounds).rename(omega="frequency").assign_coords(
+            frequency=("frequency", f, units.frequency_attrs(_frequency_label(unit))))
         out.attrs = {
             **da.attrs,
-            "sides": "one",
-            "frequency_unit": _frequency_label(unit),
-            "units": f"({qunit})^2/{_frequency_label(unit)}",
+            **units.spectrum_attrs(qunit, _frequency_label(unit), sides="one"),
         }
         return out
     else:
@@ -299,14 +299,10 @@ def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None)
     return xr.DataArray(
         values,
         dims=("frequency",),
-        coords={"frequency": ("frequency", f, {"units": cyc})},
+        coords={"frequency": ("frequency", f, units.frequency_attrs(cyc))},
         name="psd",
-        attrs={
-            "sides": "one",
-            "frequency_unit": cyc,
-            "units": f"({qunit})^2/{cyc}",
-            "long_name": "one-sided power spectral density per cyclic frequency",
-        },
+        attrs=units.spectrum_attrs(qunit, cyc, sides="one", long_name=(
+            "one-sided power spectral density per cyclic frequency")),
     )
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import scipy.special
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.spectra._checks import _omega_array
 from rotorrandom.spectra.base import Spectrum
@@ -235,8 +236,10 @@ def peak_distribution(
     coords = {"level": ("level", a, {"units": spectrum.quantity_unit})}
     return xr.Dataset(
         {
-            "pdf": ("level", pdf / sigma, {"long_name": "pdf of maxima"}),
-            "exceedance": ("level", 1.0 - cdf, {"long_name": "P(maximum > level)"}),
+            "pdf": ("level", pdf / sigma, {"units": units.power(spectrum.quantity_unit, -1),
+                                           "long_name": "pdf of maxima"}),
+            "exceedance": ("level", 1.0 - cdf, {"units": units.DIMENSIONLESS,
+                                                "long_name": "P(maximum > level)"}),
         },
         coords=coords,
         attrs={
@@ -274,19 +277,19 @@ def statistics(spectrum: Spectrum, cutoff: float | None = None) -> xr.Dataset:
     except InputError:
         bw = {"vanmarcke_q": math.nan, "cartwright_epsilon": math.nan}
         peaks = math.inf if math.isinf(m[2]) else math.nan
-    rate_unit = "1/s" if spectrum.frequency_unit == "rad/s" else "per rad of azimuth"
+    rate_unit = units.rate(spectrum.frequency_unit)
     fu = spectrum.frequency_unit
     q = spectrum.quantity_unit
     data = {
-        "variance": ((), m[0], {"units": f"({q})^2"}),
+        "variance": ((), m[0], {"units": units.moment(q, fu, 0)}),
         "rms": ((), math.sqrt(m[0]), {"units": q}),
-        "m1": ((), m[1], {"units": f"({q})^2 ({fu})"}),
-        "m2": ((), m[2], {"units": f"({q})^2 ({fu})^2", "long_name": "derivative variance"}),
-        "m4": ((), m[4], {"units": f"({q})^2 ({fu})^4"}),
+        "m1": ((), m[1], {"units": units.moment(q, fu, 1)}),
+        "m2": ((), m[2], {"units": units.moment(q, fu, 2), "long_name": "derivative variance"}),
+        "m4": ((), m[4], {"units": units.moment(q, fu, 4)}),
         "zero_crossing_rate": ((), nu0, {"units": rate_unit}),
         "peak_rate": ((), peaks, {"units": rate_unit}),
-        "vanmarcke_q": ((), bw["vanmarcke_q"], {}),
-        "cartwright_epsilon": ((), bw["cartwright_epsilon"], {}),
+        "vanmarcke_q": ((), bw["vanmarcke_q"], {"units": units.DIMENSIONLESS}),
+        "cartwright_epsilon": ((), bw["cartwright_epsilon"], {"units": units.DIMENSIONLESS}),
     }
     return xr.Dataset(
         data,
