@@ -106,7 +106,7 @@ def test_crossing_rates_in_azimuth_time_are_per_radian():
     loads.frequency_unit = "per rev"
     model = Model(np.array([[2.0]]), np.array([[0.3]]), np.array([[4.0]]))
     out = bending_response(model, loads, spectra=False)
-    assert out.zero_crossing_rate_deflection.attrs["units"] == "per rad of azimuth"
+    assert out.zero_crossing_rate_deflection.attrs["units"] == "rad-1"  # per rad of azimuth
     assert out.zero_crossing_rate_deflection.item() == pytest.approx(
         np.sqrt(2.0) / (2 * np.pi), rel=10 * GRID_RTOL
     )

@@ -49,6 +49,7 @@ __all__ = [
     "frequency",
     "frequency_attrs",
     "moment",
+    "radius_attrs",
     "power",
     "rate",
     "spectrum",
@@ -66,9 +67,12 @@ _FREQUENCY: dict[str, tuple[str, str, str]] = {
     "per rev": ("1", "rad", "angular frequency [per rev: rad per rad of azimuth]"),
     "Hz": ("Hz", "s", "frequency [Hz]"),
     "cycles/rev": ("1", "rad", "frequency [cycles per rev]"),
+    # a nondimensional blade (Blade(units="nondimensional")): time in sqrt(m R^4 / EI)
+    "sqrt(EI/(m R^4))": ("1", "1", "angular frequency [sqrt(EI/(m R^4))]"),
 }
 # frequency_unit -> human unit of frequency in a spectrum's label
-_LABEL = {"rad/s": "rad/s", "per rev": "rad/rev", "Hz": "Hz", "cycles/rev": "cycles/rev"}
+_LABEL = {"rad/s": "rad/s", "per rev": "rad/rev", "Hz": "Hz", "cycles/rev": "cycles/rev",
+          "sqrt(EI/(m R^4))": "sqrt(EI/(m R^4))"}
 
 _SIMPLE = re.compile(r"^[A-Za-z_]+$")
 
@@ -246,6 +250,24 @@ def spectrum_attrs(
         "frequency_unit": frequency_unit,
         "long_name": f"{name} [{spectrum_label(quantity_unit, frequency_unit)}]",
     }
+
+
+def radius_attrs(frequency_unit: str) -> dict[str, str]:
+    """Attrs of a radius coordinate (``station``, ``joint``) of a blade.
+
+    Parameters
+    ----------
+    frequency_unit : str
+        The blade's frequency unit: ``"rad/s"`` for an SI blade (radius in m),
+        otherwise a nondimensional blade (radius / R).
+
+    Returns
+    -------
+    dict of str to str
+    """
+    if frequency_unit == "rad/s":
+        return {"units": "m", "long_name": "radius"}
+    return {"units": DIMENSIONLESS, "long_name": "radius / R"}
 
 
 def moment(quantity_unit: str, frequency_unit: str, order: int) -> str:

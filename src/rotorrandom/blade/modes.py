@@ -16,6 +16,7 @@ import xarray as xr
 
 from rotorrandom.blade.definition import Blade
 from rotorrandom.blade.elements import ElementModel, modes_from_factor
+from rotorrandom import units
 from rotorrandom.errors import InputError
 
 __all__ = ["fan_diagram", "mode_table"]
@@ -70,20 +71,24 @@ def mode_table(model: ElementModel, modes: int | None = 6) -> xr.Dataset:
     mode = np.arange(1, n + 1)
     ds = xr.Dataset(
         {
-            "natural_frequency": ("mode", omega[:n], {"units": unit}),
+            "natural_frequency": ("mode", omega[:n], units.frequency_attrs(unit)),
             "frequency_hz": ("mode", omega[:n] / (2 * np.pi),
-                             {"units": "Hz" if unit == "rad/s" else f"({unit})/(2 pi)"}),
-            "frequency_per_rev": ("mode", per_rev, {"units": "per rev"}),
-            "damped_frequency": ("mode", damped, {"units": unit}),
-            "damping_ratio": ("mode", zeta, {"units": "1"}),
+                             {"units": "Hz" if unit == "rad/s" else units.DIMENSIONLESS,
+                              "long_name": "natural frequency / (2 pi)"}),
+            "frequency_per_rev": ("mode", per_rev, units.frequency_attrs("per rev")),
+            "damped_frequency": ("mode", damped, units.frequency_attrs(unit)),
+            "damping_ratio": ("mode", zeta, {"units": units.DIMENSIONLESS}),
             "mode_shape": (("station", "mode"), shapes[:, :n],
-                           {"normalisation": "shapes.T @ mass @ shapes = I"}),
-            "modal_moment": (("joint", "mode"), model.moment_matrix @ shapes[:, :n]),
+                           {"normalisation": "shapes.T @ mass @ shapes = I", "long_name":
+                            "mass-normalised mode shape [kg^-1/2 (SI): no UDUNITS form]"}),
+            "modal_moment": (("joint", "mode"), model.moment_matrix @ shapes[:, :n],
+                             {"long_name": "moment_matrix @ mode_shape "
+                              "[N kg^-1/2 (SI): no UDUNITS form]"}),
         },
         coords={
-            "mode": mode,
-            "station": ("station", model.positions, {"units": "m" if unit == "rad/s" else "R"}),
-            "joint": ("joint", model.joint_positions, {"units": "m" if unit == "rad/s" else "R"}),
+            "mode": ("mode", mode, {"units": units.DIMENSIONLESS, "long_name": "mode number"}),
+            "station": ("station", model.positions, units.radius_attrs(unit)),
+            "joint": ("joint", model.joint_positions, units.radius_attrs(unit)),
         },
         attrs={
             "blade": model.blade.name,
@@ -154,11 +159,13 @@ def fan_diagram(
     unit = blade.frequency_unit
     return xr.Dataset(
         {
-            "natural_frequency": (("rotor_speed", "mode"), omega, {"units": unit}),
-            "frequency_per_rev": (("rotor_speed", "mode"), per_rev, {"units": "per rev"}),
+            "natural_frequency": (("rotor_speed", "mode"), omega, units.frequency_attrs(unit)),
+            "frequency_per_rev": (("rotor_speed", "mode"), per_rev,
+                                  units.frequency_attrs("per rev")),
         },
-        coords={"rotor_speed": ("rotor_speed", speeds, {"units": unit}),
-                "mode": np.arange(1, n + 1)},
+        coords={"rotor_speed": ("rotor_speed", speeds, units.frequency_attrs(unit)),
+                "mode": ("mode", np.arange(1, n + 1), {"units": units.DIMENSIONLESS,
+                                                       "long_name": "mode number"})},
         attrs={"blade": blade.name, "root": blade.root, "elements": m,
                "frequency_unit": unit, "design_rotor_speed": blade.rotor_speed},
     )

@@ -18,6 +18,8 @@ from rotorrandom.loads import check_cross_spectral_matrix
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.grid import GRID_RTOL, frequency_grid
 from rotorrandom.response.modal import ComplexModes, RealModes, RealModesUncoupled
+from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power, radius_attrs, rate
+from rotorrandom.units import spectrum_attrs as _spectrum_attrs
 
 __all__ = ["METHODS", "Method", "bending_response", "default_grid"]
 
@@ -126,13 +128,15 @@ def empty_result(
     """The result Dataset's coordinates: ``station(2)`` (element midpoints), ``joint(2)``
     when the model has moment or stress matrices, and ``level``."""
     positions = np.asarray(getattr(model, "positions", np.arange(m)), dtype=float)
-    coords: dict[str, Any] = {"station": positions, "station2": positions.copy()}
+    radius = radius_attrs(getattr(model, "frequency_unit", "rad/s"))
+    coords: dict[str, Any] = {"station": ("station", positions, radius),
+                              "station2": ("station2", positions.copy(), radius)}
     if outputs:
         J = next(iter(outputs.values())).shape[0]
         joints = getattr(model, "joint_positions", None)
         jp = np.asarray(joints if joints is not None else np.arange(J), dtype=float)
-        coords.update(joint=jp, joint2=jp.copy())
-    coords["level"] = levels
+        coords.update(joint=("joint", jp, radius), joint2=("joint2", jp.copy(), radius))
+    coords["level"] = ("level", levels, {"units": DIMENSIONLESS, "long_name": "level / rms"})
     return xr.Dataset(coords=coords)
 
 
@@ -212,6 +216,10 @@ def accumulate_covariance(
     return [0.5 * (r + r.T) for r in r0], [0.5 * (r + r.T) for r in r2], modal
 
 
+#: UDUNITS unit of each response output of the SI blade.
+_OUTPUT_UNITS = {"deflection": "m", "moment": "N m", "stress": "Pa"}
+
+
 def crossing_rate_unit(frequency_unit: str) -> str:
     """Unit of the Rice crossing rates: per second for rad/s, else per radian of azimuth.
 
@@ -219,7 +227,7 @@ def crossing_rate_unit(frequency_unit: str) -> str:
     :mod:`rotorrandom.spectra` and :mod:`rotorrandom.simulation` give them (times
     ``2 pi`` for crossings per revolution).
     """
-    return "1/s" if frequency_unit == "rad/s" else "per rad of azimuth"
+    return rate(frequency_unit)
 
 
 def _check_levels(levels: Any) -> np.ndarray:
@@ -261,9 +269,9 @@ def add_statistics(
     ds[f"{name}_covariance"] = (
         dims,
         cov,
-        {"units": f"({units})^2", "long_name": f"{name} covariance R(0), eq. 4.2.8"},
+        {"units": power(units, 2), "long_name": f"{name} covariance R(0), eq. 4.2.8"},
     )
-    ds[f"mean_square_{name}"] = (dims[:1], ms, {"units": f"({units})^2"})
+    ds[f"mean_square_{name}"] = (dims[:1], ms, {"units": power(units, 2)})
     ds[f"rms_{name}"] = (dims[:1], np.sqrt(ms), {"units": units})
     ds[f"zero_crossing_rate_{name}"] = (
         dims[:1],
@@ -349,15 +357,19 @@ def bending_response(
 
     add_statistics(ds, "deflection", ("station", "station2"), r0[0], r2[0], "m", levels, rate_unit)
     for i, key in enumerate(outputs, start=1):
-        units = "N m" if key == "moment" else "Pa"
-        add_statistics(ds, key, ("joint", "joint2"), r0[i], r2[i], units, levels, rate_unit)
+        add_statistics(ds, key, ("joint", "joint2"), r0[i], r2[i], _OUTPUT_UNITS[key], levels,
+                       rate_unit)
 
     if isinstance(solver, RealModes):
         n_modes = solver.shapes.shape[1]
-        ds = ds.assign_coords(mode=np.arange(1, n_modes + 1), mode2=np.arange(1, n_modes + 1))
-        ds["modal_covariance"] = (("mode", "mode2"), modal, {"long_name": "integral S^eta"})
-        ds["natural_frequency"] = ("mode", solver.natural_frequencies, {"units": unit})
-        ds["mode_shape"] = (("station", "mode"), solver.shapes, {"normalisation": "Phi^T m Phi=I"})
+        number = {"units": DIMENSIONLESS, "long_name": "mode number"}
+        ds = ds.assign_coords(mode=("mode", np.arange(1, n_modes + 1), number),
+                              mode2=("mode2", np.arange(1, n_modes + 1), number))
+        ds["modal_covariance"] = (("mode", "mode2"), modal, {
+            "long_name": "integral S^eta [kg m^2 (SI), mass-normalised modes: no UDUNITS form]"})
+        ds["natural_frequency"] = ("mode", solver.natural_frequencies, frequency_attrs(unit))
+        ds["mode_shape"] = (("station", "mode"), solver.shapes, {"normalisation": "Phi^T m Phi=I",
+                            "long_name": "mass-normalised mode shape [kg^-1/2 (SI): no UDUNITS form]"})
         # diagonal modal terms of R = B R^eta B^T (B = T Phi); the rest is cross-modal
         var = np.diag(modal)
         for key, T in {"deflection": np.eye(m), **outputs}.items():
@@ -366,7 +378,8 @@ def bending_response(
             ds[f"mode_contribution_{key}"] = (
                 ("mode", dim),
                 (basis**2 * var).T,
-                {"long_name": f"mean-square {key} from each mode alone (Phi_jv^2 R^eta_vv)"},
+                {"units": power(_OUTPUT_UNITS[key], 2),
+                 "long_name": f"mean-square {key} from each mode alone (Phi_jv^2 R^eta_vv)"},
             )
 
     if spectra:
@@ -374,29 +387,27 @@ def bending_response(
         all_spectra = solver.output_csd(_force_csd(loads, out_omega, m), out_omega, matrices)
         all_spectra = [0.5 * (S + np.conj(np.swapaxes(S, 1, 2))) for S in all_spectra]
         S_y = all_spectra[0]
-        spec_attrs = {"sides": "two", "frequency_unit": unit}
-        ds = ds.assign_coords(omega=("omega", out_omega, {"units": unit}))
+        ds = ds.assign_coords(omega=("omega", out_omega, frequency_attrs(unit)))
         ds["deflection_csd"] = (
             ("omega", "station", "station2"),
             S_y,
-            {**spec_attrs, "units": f"m^2/({unit})", "convention": "S_jk = E[Y_j* Y_k], eq. 4.2.5"},
+            {**_spectrum_attrs("m", unit), "convention": "S_jk = E[Y_j* Y_k], eq. 4.2.5"},
         )
         ds["deflection_psd"] = (
             ("omega", "station"),
             np.real(np.diagonal(S_y, axis1=1, axis2=2)),
-            {**spec_attrs, "units": f"m^2/({unit})"},
+            _spectrum_attrs("m", unit),
         )
         for key, S_o in zip(outputs, all_spectra[1:], strict=True):
-            units = "(N m)^2" if key == "moment" else "Pa^2"
             ds[f"{key}_csd"] = (
                 ("omega", "joint", "joint2"),
                 S_o,
-                {**spec_attrs, "units": f"{units}/({unit})"},
+                _spectrum_attrs(_OUTPUT_UNITS[key], unit),
             )
             ds[f"{key}_psd"] = (
                 ("omega", "joint"),
                 np.real(np.diagonal(S_o, axis1=1, axis2=2)),
-                {**spec_attrs, "units": f"{units}/({unit})"},
+                _spectrum_attrs(_OUTPUT_UNITS[key], unit),
             )
     ds.attrs.update(
         method=method,
