@@ -36,6 +36,7 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
+from rotorrandom.units import DIMENSIONLESS, radius_attrs
 from rotorrandom.response.core import (
     _chunks,
     _force_csd,
@@ -183,29 +184,34 @@ def approximation_errors(model: Any, loads: Any, max_modes: int | None = None) -
     spectral = _spectral_error(model, loads, omega, weights, cases)
     names = list(cases)
     positions = np.asarray(model.positions, dtype=float)
-    ds = xr.Dataset(coords={"approximation": names, "station": positions})
+    radius = radius_attrs(getattr(model, "frequency_unit", "rad/s"))
+    ds = xr.Dataset(coords={"approximation": names, "station": ("station", positions, radius)})
     ds["deflection_error"] = (
         ("approximation", "station"),
         np.array(errors[0]),
-        {"long_name": "relative error of RMS deflection"},
+        {"units": DIMENSIONLESS, "long_name": "relative error of RMS deflection"},
     )
-    ds["max_deflection_error"] = ("approximation", np.nanmax(np.abs(errors[0]), axis=1))
+    ds["max_deflection_error"] = ("approximation", np.nanmax(np.abs(errors[0]), axis=1),
+                                  {"units": DIMENSIONLESS})
     ds["peak_deflection_error"] = (
         "approximation",
         _peak_error(np.array(errors[0]), exact_rms[0]),
-        {"long_name": "max |RMS error| along the blade / max exact RMS"},
+        {"units": DIMENSIONLESS, "long_name": "max |RMS error| along the blade / max exact RMS"},
     )
     ds["exact_rms_deflection"] = ("station", exact_rms[0], {"units": "m"})
     if outputs:
-        ds = ds.assign_coords(joint=np.asarray(model.joint_positions, dtype=float))
+        ds = ds.assign_coords(joint=("joint", np.asarray(model.joint_positions, dtype=float),
+                                     radius))
     for i, key in enumerate(outputs, start=1):
         ds[f"{key}_error"] = (
             ("approximation", "joint"),
             np.array(errors[i]),
-            {"long_name": f"relative error of RMS {key}"},
+            {"units": DIMENSIONLESS, "long_name": f"relative error of RMS {key}"},
         )
-        ds[f"max_{key}_error"] = ("approximation", np.nanmax(np.abs(errors[i]), axis=1))
-        ds[f"peak_{key}_error"] = ("approximation", _peak_error(np.array(errors[i]), exact_rms[i]))
+        ds[f"max_{key}_error"] = ("approximation", np.nanmax(np.abs(errors[i]), axis=1),
+                                  {"units": DIMENSIONLESS})
+        ds[f"peak_{key}_error"] = ("approximation", _peak_error(np.array(errors[i]), exact_rms[i]),
+                                   {"units": DIMENSIONLESS})
         ds[f"exact_rms_{key}"] = (
             "joint",
             exact_rms[i],
@@ -214,7 +220,7 @@ def approximation_errors(model: Any, loads: Any, max_modes: int | None = None) -
     ds["spectral_error"] = (
         "approximation",
         [spectral[n] for n in names],
-        {"long_name": "relative L2 error of the deflection CSD matrix"},
+        {"units": DIMENSIONLESS, "long_name": "relative L2 error of the deflection CSD matrix"},
     )
     ds.attrs.update(
         reference="admittance (eq. 4.2.5), exact for the model",
@@ -266,7 +272,8 @@ def approximation_study(
         gammas.append(lock_number(model))
     ds = xr.concat(parts, dim="lock_number")
     ds = ds.assign_coords(
-        lock_number=np.array(gammas),
-        air_density=("lock_number", rho_values),
+        lock_number=("lock_number", np.array(gammas), {"units": DIMENSIONLESS,
+                                                        "long_name": "Lock number"}),
+        air_density=("lock_number", rho_values, {"units": "kg m-3"}),
     )
     return ds
