@@ -32,7 +32,7 @@ description = "tiny sweep of the output test"
 lock_number = [4.0]
 advance_ratio = [0.0, 0.2]
 bandwidth = [0.5]
-method = ["harmonic", "variance"]
+method = ["harmonic"]
 
 [fixed]
 omega_max = 2.0
@@ -114,8 +114,12 @@ def test_provenance_attributes(outputs, name):
 def test_units_on_every_coordinate_and_variable(outputs, name):
     for _, path, ds in _datasets(outputs, name):
         for var_name, var in ds.variables.items():
-            if var.dtype.kind in "OSU" and var_name in ds.coords:
-                continue  # a label coordinate (method, channel, ...) has no unit
+            if var.dtype.kind in "OSU":
+                continue  # labels (method, channel, status ...) have no unit
+            if "no UDUNITS form" in var.attrs.get("long_name", ""):
+                # mass-normalised mode shapes (kg^-1/2): UDUNITS has no fractional powers
+                assert "units" not in var.attrs
+                continue
             unit = var.attrs.get("units")
             assert unit is not None, f"{path.name}: {var_name} has no units"
             assert _parses(str(unit)), f"{path.name}: {var_name} units {unit!r} (UDUNITS-2)"

@@ -49,8 +49,8 @@ __all__ = [
     "frequency",
     "frequency_attrs",
     "moment",
-    "radius_attrs",
     "power",
+    "radius_attrs",
     "rate",
     "spectrum",
     "spectrum_attrs",
@@ -218,7 +218,7 @@ def spectrum_label(quantity_unit: str, frequency_unit: str) -> str:
     """
     _entry(frequency_unit)
     q = str(quantity_unit)
-    squared = f"{q}^2" if _SIMPLE.match(q) else f"({q})^2"
+    squared = q if q == DIMENSIONLESS else f"{q}^2" if _SIMPLE.match(q) else f"({q})^2"
     return f"{squared} per ({_LABEL[frequency_unit]})"
 
 

@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.blade.definition import Blade
 from rotorrandom.blade.elements import ElementModel, modes_from_factor
-from rotorrandom import units
 from rotorrandom.errors import InputError
 
 __all__ = ["fan_diagram", "mode_table"]

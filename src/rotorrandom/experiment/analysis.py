@@ -45,6 +45,7 @@ from rotorrandom.experiment.records import (
     validate_record,
 )
 from rotorrandom.experiment.rig import IEC_COHERENCE_DECAY, IEC_COHERENCE_SCALE, hotwire_coherence
+from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power, spectrum_attrs
 
 __all__ = [
     "analyze_records",
@@ -95,11 +96,11 @@ def azimuth_statistics(resampled: xr.Dataset, bins: int = 16) -> xr.Dataset:
         units = var.attrs.get("units", "1")
         out[f"{name}_mean"] = ("azimuth_bin", mean, {"units": units})
         out[f"{name}_mean_error"] = ("azimuth_bin", np.sqrt(variance / revs), {"units": units})
-        out[f"{name}_variance"] = ("azimuth_bin", variance, {"units": f"({units})^2"})
+        out[f"{name}_variance"] = ("azimuth_bin", variance, {"units": power(units, 2)})
         out[f"{name}_variance_error"] = (
             "azimuth_bin",
             variance * math.sqrt(2.0 / (revs - 1)),
-            {"units": f"({units})^2"},
+            {"units": power(units, 2)},
         )
     return xr.Dataset(out, coords={"azimuth_bin": ("azimuth_bin", centres, {"units": "rad"})})
 
@@ -241,12 +242,12 @@ def record_length_check(
     }
 
 
-def _spectral_vars(prefix: str, est: xr.DataArray, units: str) -> dict[str, tuple]:
+def _spectral_vars(prefix: str, est: xr.DataArray, quantity_unit: str,
+                   long_name: str | None = None) -> dict[str, tuple]:
     dims = ("omega",) if est.attrs.get("frequency_unit") == "per rev" else ("omega_time",)
+    units = spectrum_attrs(quantity_unit, est.attrs["frequency_unit"], long_name=long_name)
     attrs = {
-        "units": units,
-        "sides": "two",
-        "frequency_unit": est.attrs["frequency_unit"],
+        **units,
         "dof": 2.0 * float(est.attrs["effective_averages"]),
         "random_error": float(est.attrs["random_error"]),
         "resolution": float(est.attrs["resolution"]),
@@ -257,8 +258,8 @@ def _spectral_vars(prefix: str, est: xr.DataArray, units: str) -> dict[str, tupl
     }
     out = {prefix: (dims, np.asarray(est.values), attrs)}
     if "lower" in est.coords:
-        out[f"{prefix}_lower"] = (dims, np.asarray(est["lower"].values), {"units": units})
-        out[f"{prefix}_upper"] = (dims, np.asarray(est["upper"].values), {"units": units})
+        out[f"{prefix}_lower"] = (dims, np.asarray(est["lower"].values), units)
+        out[f"{prefix}_upper"] = (dims, np.asarray(est["upper"].values), units)
     return out
 
 
@@ -346,21 +347,22 @@ def analyze_records(
     checks = {}
     kw = {"resolution": resolution, "frequency_unit": "per rev"}
     est = psd(series[FLAPPING].values, fs_az, quantity_unit="rad", **kw)
-    data.update(_spectral_vars("teeter", est, "rad^2 per (rad/rev)"))
+    data.update(_spectral_vars("teeter", est, "rad"))
     checks["teeter"] = record_length_check(est, random_error)
     omega = est["omega"].values
     strains = [c for c in ROOT_STRAIN if c in series.data_vars]
     for name in strains:
         e = psd(series[name].values, fs_az, **kw)
-        data.update(_spectral_vars(name, e, "strain^2 per (rad/rev)"))
+        data.update(_spectral_vars(name, e, DIMENSIONLESS, long_name="spectral density of strain"))
     if len(strains) == 2:
         coh = coherence(series[strains[0]].values, series[strains[1]].values, fs_az, **kw)
-        data["strain_coherence"] = ("omega", np.asarray(coh.values), {"units": "1"})
+        data["strain_coherence"] = ("omega", np.asarray(coh.values), {"units": DIMENSIONLESS})
         if "strain_per_moment" in record.attrs:
             mean = 0.5 * (series[strains[0]].values + series[strains[1]].values)
             moment = mean / float(record.attrs["strain_per_moment"])
             e = psd(moment, fs_az, **kw)
-            data.update(_spectral_vars("root_moment", e, "(I_b Omega^2)^2 per (rad/rev)"))
+            data.update(_spectral_vars("root_moment", e, DIMENSIONLESS, long_name=(
+                "spectral density of root moment / (I_b Omega^2)")))
             checks["root_moment"] = record_length_check(e, random_error)
     if all(c in series.data_vars for c in AIRLOADS):
         # Section 5.1: the measured airload as the model's two inputs
@@ -368,7 +370,7 @@ def analyze_records(
         for name, values in (("alpha_antisymmetric", (a1 - a2) / 2),
                              ("alpha_symmetric", (a1 + a2) / 2)):
             e = psd(values, fs_az, **kw)
-            data.update(_spectral_vars(name, e, "rad^2 per (rad/rev)"))
+            data.update(_spectral_vars(name, e, "rad"))
     attrs: dict[str, Any] = {
         "rotor_speed": float(resampled.attrs["rotor_speed"]),
         "revolutions": int(resampled.sizes["revolution"]),
@@ -387,14 +389,15 @@ def analyze_records(
         hk = {"resolution": hres, "frequency_unit": "rad/s"}
         for name in hot:
             e = psd(record[name].values, fs, quantity_unit="m/s", **hk)
-            data.update(_spectral_vars(name, e, "(m/s)^2 per (rad/s)"))
+            data.update(_spectral_vars(name, e, "m/s"))
         coh = coherence(record[hot[0]].values, record[hot[1]].values, fs, **hk)
         data["hotwire_coherence"] = (
             "omega_time",
             np.asarray(coh.values),
-            {"units": "1", "random_error": "see hotwire_coherence_error"},
+            {"units": DIMENSIONLESS, "random_error": "see hotwire_coherence_error"},
         )
-        data["hotwire_coherence_error"] = ("omega_time", np.asarray(coh["random_error"].values))
+        data["hotwire_coherence_error"] = ("omega_time", np.asarray(coh["random_error"].values),
+                                           {"units": DIMENSIONLESS})
         if "probe_separation" in record.attrs and "mean_speed" in record.attrs:
             fit = fit_scale_length(
                 coh, float(record.attrs["probe_separation"]), float(record.attrs["mean_speed"])
@@ -404,9 +407,9 @@ def analyze_records(
             attrs["scale_length_fit_chi2"] = fit["chi2_per_dof"]
         omega_time = coh["omega"].values
     stats = azimuth_statistics(resampled, azimuth_bins)
-    coords = {"omega": ("omega", omega, {"units": "per rev"})}
+    coords = {"omega": ("omega", omega, frequency_attrs("per rev"))}
     if len(hot) == 2:
-        coords["omega_time"] = ("omega_time", omega_time, {"units": "rad/s"})
+        coords["omega_time"] = ("omega_time", omega_time, frequency_attrs("rad/s"))
     out = xr.Dataset(data, coords=coords, attrs=attrs)
     out = xr.merge([out, stats], combine_attrs="override")
     for key in ("lock_number", "advance_ratio", "strain_per_moment", "radius", "mean_speed",

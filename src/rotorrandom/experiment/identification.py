@@ -59,6 +59,7 @@ from rotorrandom.experiment.response_basis import (
     response_matrix,
     welch_kernel,
 )
+from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power, spectrum_attrs
 
 __all__ = [
     "IdentificationMethod",
@@ -262,24 +263,28 @@ def infer_airload_spectrum(
         band_lower, band_upper = np.quantile(band_draws, [0.025, 0.975], axis=0)
     else:
         band_lower = band_upper = np.full(n_in, np.nan)
-    unit = "rad^2 per (rad/rev)"
+    unit = spectrum_attrs("rad", "per rev")
+    # the outputs' spectra share a variable: one unit if their units agree
+    out_units = {str(measured[o].attrs.get("units", DIMENSIONLESS)) for o in outputs}
+    out_unit = {"units": out_units.pop() if len(out_units) == 1 else DIMENSIONLESS,
+                "long_name": "output spectral density [units of each measured output]"}
     return xr.Dataset(
         {
-            "airload_psd": (("input", "node"), values, {"units": unit}),
-            "lower": (("input", "node"), lower, {"units": unit, "long_name": "2.5 % bound"}),
-            "upper": (("input", "node"), upper, {"units": unit, "long_name": "97.5 % bound"}),
-            "noise_floor": ("output", floors),
-            "band_variance": ("input", band, {"units": "rad^2"}),
-            "band_variance_lower": ("input", band_lower, {"units": "rad^2"}),
-            "band_variance_upper": ("input", band_upper, {"units": "rad^2"}),
-            "fitted": (("output", "omega"), fitted.reshape(len(outputs), n_w)),
-            "measured": (("output", "omega"), target.reshape(len(outputs), n_w)),
+            "airload_psd": (("input", "node"), values, unit),
+            "lower": (("input", "node"), lower, {**unit, "long_name": "2.5 % bound"}),
+            "upper": (("input", "node"), upper, {**unit, "long_name": "97.5 % bound"}),
+            "noise_floor": ("output", floors, out_unit),
+            "band_variance": ("input", band, {"units": power("rad", 2)}),
+            "band_variance_lower": ("input", band_lower, {"units": power("rad", 2)}),
+            "band_variance_upper": ("input", band_upper, {"units": power("rad", 2)}),
+            "fitted": (("output", "omega"), fitted.reshape(len(outputs), n_w), out_unit),
+            "measured": (("output", "omega"), target.reshape(len(outputs), n_w), out_unit),
         },
         coords={
             "input": list(inputs),
-            "node": ("node", nodes, {"units": "per rev"}),
+            "node": ("node", nodes, frequency_attrs("per rev")),
             "output": outputs,
-            "omega": ("omega", omega, {"units": "per rev"}),
+            "omega": ("omega", omega, frequency_attrs("per rev")),
         },
         attrs={
             "method": method,

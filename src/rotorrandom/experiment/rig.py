@@ -110,6 +110,7 @@ from rotorrandom.experiment.records import (
     ROOT_STRAIN,
     make_record,
 )
+from rotorrandom.units import DIMENSIONLESS, frequency_attrs, spectrum_attrs
 
 __all__ = [
     "RigCase",
@@ -390,10 +391,11 @@ class TeeterRotor:
         attrs = {"sides": "two", "frequency_unit": "per rev", "method": method}
         return xr.Dataset(
             {
-                "teeter": ("omega", values[:, 0], {"units": "rad^2 per (rad/rev)"}),
-                "root_moment": ("omega", values[:, 1], {"units": "(I_b Omega^2)^2 per (rad/rev)"}),
+                "teeter": ("omega", values[:, 0], spectrum_attrs("rad", "per rev")),
+                "root_moment": ("omega", values[:, 1], spectrum_attrs(
+                    "1", "per rev", long_name="spectral density of root moment / (I_b Omega^2)")),
             },
-            coords={"omega": ("omega", w, {"units": "per rev"})},
+            coords={"omega": ("omega", w, frequency_attrs("per rev"))},
             attrs=attrs,
         )
 
@@ -471,15 +473,15 @@ def rig_truth(case: RigCase, omega) -> xr.Dataset:
     rho = hotwire_coherence(
         w * r.rotor_speed, case.probe_separation, case.turbulence.scale_length, case.mean_speed
     )
-    unit = "rad^2 per (rad/rev)"
+    unit = spectrum_attrs("rad", "per rev")
     return xr.Dataset(
         {
-            "alpha": ("omega", s_alpha, {"units": unit}),
-            "alpha_antisymmetric": ("omega", s_alpha * (1 - rho) / 2, {"units": unit}),
-            "alpha_symmetric": ("omega", s_alpha * (1 + rho) / 2, {"units": unit}),
-            "coherence": ("omega", rho, {"units": "1"}),
+            "alpha": ("omega", s_alpha, unit),
+            "alpha_antisymmetric": ("omega", s_alpha * (1 - rho) / 2, unit),
+            "alpha_symmetric": ("omega", s_alpha * (1 + rho) / 2, unit),
+            "coherence": ("omega", rho, {"units": DIMENSIONLESS}),
         },
-        coords={"omega": ("omega", w, {"units": "per rev"})},
+        coords={"omega": ("omega", w, frequency_attrs("per rev"))},
         attrs={"sides": "two", "frequency_unit": "per rev"},
     )
 
@@ -591,8 +593,8 @@ def run_rig(case: RigCase | None = None, rng=None) -> xr.Dataset:
         AIRLOADS[0]: "rad",
         AIRLOADS[1]: "rad",
         FLAPPING: "rad",
-        ROOT_STRAIN[0]: "strain",
-        ROOT_STRAIN[1]: "strain",
+        ROOT_STRAIN[0]: DIMENSIONLESS,  # strain, m/m
+        ROOT_STRAIN[1]: DIMENSIONLESS,
         AZIMUTH_PULSE: "V",
         HOTWIRES[0]: "m/s",
         HOTWIRES[1]: "m/s",

@@ -36,7 +36,6 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.units import DIMENSIONLESS, radius_attrs
 from rotorrandom.response.core import (
     _chunks,
     _force_csd,
@@ -45,6 +44,7 @@ from rotorrandom.response.core import (
     default_grid,
     make_solver,
 )
+from rotorrandom.units import DIMENSIONLESS, radius_attrs
 
 __all__ = ["APPROXIMATIONS", "approximation_errors", "approximation_study", "lock_number"]
 

@@ -368,8 +368,9 @@ def bending_response(
         ds["modal_covariance"] = (("mode", "mode2"), modal, {
             "long_name": "integral S^eta [kg m^2 (SI), mass-normalised modes: no UDUNITS form]"})
         ds["natural_frequency"] = ("mode", solver.natural_frequencies, frequency_attrs(unit))
-        ds["mode_shape"] = (("station", "mode"), solver.shapes, {"normalisation": "Phi^T m Phi=I",
-                            "long_name": "mass-normalised mode shape [kg^-1/2 (SI): no UDUNITS form]"})
+        ds["mode_shape"] = (("station", "mode"), solver.shapes, {
+            "normalisation": "Phi^T m Phi=I",
+            "long_name": "mass-normalised mode shape [kg^-1/2 (SI): no UDUNITS form]"})
         # diagonal modal terms of R = B R^eta B^T (B = T Phi); the rest is cross-modal
         var = np.diag(modal)
         for key, T in {"deflection": np.eye(m), **outputs}.items():

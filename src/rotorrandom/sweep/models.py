@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 from pydantic import Field
 
+from rotorrandom import units
 from rotorrandom.cases import CaseModel
 from rotorrandom.errors import InputError
 
@@ -151,12 +152,15 @@ FlappingSweepMethod = Literal["harmonic", "constant", "report", "simulation", "v
 class FlappingPoint(CaseModel):
     """One point of a flapping sweep (eq. 3.1.1 with a first-order input spectrum)."""
 
-    lock_number: float = Field(gt=0)
-    advance_ratio: float = Field(ge=0)
-    bandwidth: float = Field(gt=0, description="first-order input bandwidth b [per rev]")
-    intensity: float = Field(default=1.0, gt=0, description="S_alpha(0) [rad^2 per (per rev)]")
+    lock_number: float = Field(gt=0, json_schema_extra={"unit": "1"})
+    advance_ratio: float = Field(ge=0, json_schema_extra={"unit": "1"})
+    bandwidth: float = Field(gt=0, description="first-order input bandwidth b [per rev]",
+                             json_schema_extra={"unit": units.frequency("per rev")})
+    intensity: float = Field(default=1.0, gt=0, description="S_alpha(0) [rad^2 per (rad/rev)]",
+                             json_schema_extra={"unit": units.spectrum("rad", "per rev")})
     method: FlappingSweepMethod = "harmonic"
-    omega_max: float = Field(default=3.0, gt=0)
+    omega_max: float = Field(default=3.0, gt=0,
+                             json_schema_extra={"unit": units.frequency("per rev")})
     omega_points: int = Field(default=61, ge=2)
     realizations: int = Field(default=200, ge=2)
     revolutions: int = Field(default=400, ge=1)
@@ -186,10 +190,12 @@ def flapping_point(params: FlappingPoint) -> xr.Dataset:
     if params.method == "variance":
         result = flapping_variance(equation, spectrum, "harmonic")
         return xr.Dataset(
-            {"variance": ((), float(result.mean), {"units": "rad^2", "method": "lyapunov"})}
+            {"variance": ((), float(result.mean), {"units": units.power("rad", 2),
+                                                    "method": "lyapunov"})}
         )
     omega = np.linspace(0.0, params.omega_max, params.omega_points)
-    units = {"sides": "two", "frequency_unit": "per rev", "units": "rad^2 per (rad/rev)"}
+    psd_attrs = units.spectrum_attrs("rad", "per rev")
+    omega_attrs = units.frequency_attrs("per rev")
     if params.method == "simulation":
         # one ensemble gives both the PSD and the variance with its standard error
         from rotorrandom.simulation import simulate
@@ -210,26 +216,27 @@ def flapping_point(params: FlappingPoint) -> xr.Dataset:
         se = result["psd_standard_error"].isel(output=0).values
         return xr.Dataset(
             {
-                "psd": ("omega", np.interp(omega, grid, psd), units),
-                "psd_standard_error": ("omega", np.interp(omega, grid, se), units),
-                "variance": ((), float(result["variance"][0]), {"units": "rad^2"}),
+                "psd": ("omega", np.interp(omega, grid, psd), psd_attrs),
+                "psd_standard_error": ("omega", np.interp(omega, grid, se), psd_attrs),
+                "variance": ((), float(result["variance"][0]), {"units": units.power("rad", 2)}),
                 "variance_standard_error": (
                     (),
                     float(result["variance_standard_error"][0]),
-                    {"units": "rad^2"},
+                    {"units": units.power("rad", 2)},
                 ),
             },
-            coords={"omega": omega},
+            coords={"omega": ("omega", omega, omega_attrs)},
         )
     psd = flapping_psd(equation, spectrum, omega, params.method)
     return xr.Dataset(
         {
-            "psd": ("omega", psd.values, units),
+            "psd": ("omega", psd.values, psd_attrs),
             "variance": (
                 (),
                 2 * float(np.trapezoid(psd.values, omega)),
-                {"units": "rad^2", "note": f"trapezoid over |omega| <= {params.omega_max}"},
+                {"units": units.power("rad", 2),
+                 "note": f"trapezoid over |omega| <= {params.omega_max}"},
             ),
         },
-        coords={"omega": omega},
+        coords={"omega": ("omega", omega, omega_attrs)},
     )

@@ -25,6 +25,7 @@ import xarray as xr
 from rotorrandom.errors import CaseError
 from rotorrandom.results import atomic_path, load_dataset, save_dataset
 from rotorrandom.sweep.grid import SweepDefinition, SweepPoint
+from rotorrandom.sweep.models import get_model
 
 __all__ = ["SweepStore", "error_dataset"]
 
@@ -140,9 +141,16 @@ class SweepStore:
             merged = merged.reindex({a: coords[a] for a in axes}).transpose(*axes, ...)
         else:  # nothing succeeded (yet): the grid with its status only
             merged = xr.Dataset(coords={a: coords[a] for a in axes})
-        for name, var in merged.data_vars.items():
+        for name, var in merged.variables.items():  # merge dropped them (coordinates too)
+            if name in axes:
+                continue
             first = next((c[name].attrs for c in cells if name in c), {})
             var.attrs = dict(first)
+        fields = get_model(sweep.model).parameters.model_fields
+        for a in axes:  # a grid axis's unit: from its parameter's schema (Quantity.annotated)
+            extra = getattr(fields.get(a), "json_schema_extra", None) or {}
+            if "unit" in extra:
+                merged[a].attrs["units"] = extra["unit"]
         merged["status"] = (tuple(axes), status.astype(str))
         merged["error"] = (tuple(axes), errors.astype(str))
         merged.attrs = {
