@@ -66,12 +66,12 @@ def crossing_counts(
     rate = count / duration
     return xr.Dataset(
         {
-            "count": ("level", count),
-            "rate": ("level", rate, {"units": "per unit time"}),
+            "count": ("level", count, {"units": "1"}),
+            "rate": ("level", rate, {"long_name": "up-crossings per unit time of the record"}),
             "rate_standard_error": (
                 "level",
                 np.sqrt(count) / duration,
-                {"long_name": "Poisson standard error sqrt(count)/T"},
+                {"long_name": "Poisson standard error sqrt(count)/T (per unit time)"},
             ),
         },
         coords={"level": a},

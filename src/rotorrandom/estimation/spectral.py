@@ -25,6 +25,7 @@ import scipy.signal
 import scipy.stats
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
 from rotorrandom.spectra._checks import _FREQUENCY_UNITS, FrequencyUnit, _check_option, _positive
@@ -265,7 +266,7 @@ def psd(
     omega = 2.0 * np.pi * f
     attrs = _attrs(
         frequency_unit,
-        f"({quantity_unit})^2/({frequency_unit})",
+        units.spectrum(quantity_unit, frequency_unit),
         setup,
         window,
         fs,
@@ -279,9 +280,9 @@ def psd(
         s,
         dims=("omega",),
         coords={
-            "omega": ("omega", omega, {"units": frequency_unit}),
-            "lower": ("omega", lower),
-            "upper": ("omega", upper),
+            "omega": ("omega", omega, units.frequency_attrs(frequency_unit)),
+            "lower": ("omega", lower, {"units": units.spectrum(quantity_unit, frequency_unit)}),
+            "upper": ("omega", upper, {"units": units.spectrum(quantity_unit, frequency_unit)}),
         },
         name="psd",
         attrs=attrs,
@@ -368,10 +369,12 @@ def csd(
         setup["segments"], setup["nperseg"], setup["noverlap"], window
     )
     attrs = _attrs(
-        frequency_unit, f"1/({frequency_unit})", setup, window, fs, nd, detrend, xa.shape[0]
+        frequency_unit, units.spectrum("1", frequency_unit), setup, window, fs, nd, detrend,
+        xa.shape[0],
     )
     return xr.DataArray(
-        s, dims=("omega",), coords={"omega": 2.0 * np.pi * f}, name="csd", attrs=attrs
+        s, dims=("omega",), name="csd", attrs=attrs,
+        coords={"omega": ("omega", 2.0 * np.pi * f, units.frequency_attrs(frequency_unit))},
     )
 
 
@@ -433,12 +436,13 @@ def coherence(
         gamma2 = np.abs(sxy.values) ** 2 / (sxx.values * syy.values)
         nd = sxy.attrs["effective_averages"]
         err = math.sqrt(2.0) * (1.0 - gamma2) / (np.sqrt(gamma2) * math.sqrt(nd))
-    attrs = {**sxy.attrs, "units": "1"}
+    attrs = {**sxy.attrs, "units": units.DIMENSIONLESS}
     attrs.pop("sides")
     return xr.DataArray(
         gamma2,
         dims=("omega",),
-        coords={"omega": sxy.omega.values, "random_error": ("omega", err)},
+        coords={"omega": ("omega", sxy.omega.values, dict(sxy.omega.attrs)),
+                "random_error": ("omega", err, {"units": units.DIMENSIONLESS})},
         name="coherence",
         attrs=attrs,
     )

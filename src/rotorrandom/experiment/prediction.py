@@ -23,6 +23,7 @@ from rotorrandom.experiment.response_basis import (
     model_io,
     response_matrix,
 )
+from rotorrandom.units import frequency_attrs
 
 __all__ = ["goodness_of_fit", "predict_response"]
 
@@ -104,7 +105,8 @@ def predict_response(
     for p, name in enumerate(outputs):
         data[name] = ("omega", pred[p])
         data[f"{name}_variance"] = ("omega", var[p])
-    return xr.Dataset(data, coords={"omega": w}, attrs={"method": method, "sides": "two",
+    omega_coord = ("omega", w, frequency_attrs("per rev"))
+    return xr.Dataset(data, coords={"omega": omega_coord}, attrs={"method": method, "sides": "two",
                                                       "frequency_unit": "per rev"})
 
 

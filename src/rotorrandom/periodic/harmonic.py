@@ -37,6 +37,7 @@ import xarray as xr
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.periodic._checks import integer
 from rotorrandom.periodic.floquet import as_periodic_system
+from rotorrandom.units import frequency_attrs
 
 __all__ = ["block_toeplitz", "harmonic_psd", "harmonic_transfer", "hill_matrix"]
 
@@ -348,13 +349,12 @@ def harmonic_psd(
     attrs = {
         "sides": "two",
         "frequency_unit": "per rev",
-        "units": "output^2 per (rad per rev)",
         "harmonics": N,
         "method": "harmonic",
-        "long_name": "time-averaged output power spectral density",
+        "long_name": "time-averaged output power spectral density [output unit^2 per (rad/rev)]",
         **attrs,
     }
-    coords = {"omega": ("omega", omega, {"units": "per rev"})}
+    coords = {"omega": ("omega", omega, frequency_attrs("per rev"))}
     if system.n_outputs == 1:
         return xr.DataArray(psd[:, 0, 0].real, dims=("omega",), coords=coords, attrs=attrs)
     coords["output"] = list(system.output_names)

@@ -41,6 +41,7 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError, UnstableSystemError
 from rotorrandom.simulation._random import RandomArgument, as_seed_sequence
 from rotorrandom.simulation.statistics import (
@@ -385,8 +386,8 @@ def simulate(
         ds["record"] = (
             ("realization", "time", "output"),
             record,
-            {"units": "output units"},
+            {"long_name": "output record (in the output's own unit)"},
         )
         ds = ds.assign_coords(time=("time", np.arange(record.shape[1]) * 2 * np.pi / steps_per_rev,
-                                    {"units": "rad (azimuth)"}))
+                                    {"units": units.time("per rev"), "long_name": "azimuth"}))
     return ds

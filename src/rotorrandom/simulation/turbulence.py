@@ -235,7 +235,7 @@ def gaussian_record(
     Returns
     -------
     xarray.DataArray
-        Dim ``time``; attrs as :func:`correlated_records`, plus ``units`` of the spectrum.
+        Dim ``time``; attrs as :func:`correlated_records`, plus ``units`` (the quantity's).
     """
     unit = getattr(spectrum, "frequency_unit", "per rev")
 
@@ -244,6 +244,6 @@ def gaussian_record(
 
     out = correlated_records(csd, duration, sample_rate, rng, frequency_unit=unit)
     record = out.isel(record=0, point=0, drop=True)
-    if hasattr(spectrum, "units"):
-        record.attrs["units"] = spectrum.units
+    if hasattr(spectrum, "quantity_unit"):  # the record is the quantity, not its spectrum
+        record.attrs["units"] = spectrum.quantity_unit
     return record
