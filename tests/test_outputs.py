@@ -131,3 +131,40 @@ def test_files_respect_the_umask(outputs, name):
     assert files
     for path in files:
         assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
+
+
+# ------------------------------------------------------------- the unit builder itself
+QUANTITIES = ["rad", "m", "N m", "Pa", "m/s", "1", "kg m-3"]
+FREQUENCIES = ["rad/s", "per rev", "Hz", "cycles/rev"]
+
+
+@pytest.mark.parametrize("frequency_unit", FREQUENCIES)
+@pytest.mark.parametrize("quantity", QUANTITIES)
+def test_a_spectrum_integrated_over_its_frequency_is_the_quantity_squared(quantity,
+                                                                          frequency_unit):
+    from rotorrandom import units
+
+    density = cf_units.Unit(units.spectrum(quantity, frequency_unit))
+    axis = cf_units.Unit(units.frequency(frequency_unit))
+    squared = cf_units.Unit(units.power(quantity, 2))
+    assert (density * axis).convert(1.0, squared) == pytest.approx(1.0)
+    # the moments m_k carry the frequency to the k-th power; rates are per unit time
+    for k in (0, 1, 2, 4):
+        moment = cf_units.Unit(units.moment(quantity, frequency_unit, k))
+        assert moment.convert(1.0, squared * axis**k) == pytest.approx(1.0)
+    rate = cf_units.Unit(units.rate(frequency_unit))
+    assert (rate * cf_units.Unit(units.time(frequency_unit))).is_dimensionless()
+
+
+def test_per_rev_is_dimensionless_and_rad_per_second_keeps_its_radian():
+    from rotorrandom import units
+
+    assert units.frequency("per rev") == "1"  # rad per rad of azimuth
+    assert cf_units.Unit(units.frequency("rad/s")).definition == "s-1.rad"
+    assert units.spectrum("rad", "per rev") == "rad2"
+    assert units.spectrum_label("rad", "per rev") == "rad^2 per (rad/rev)"
+    attrs = units.frequency_attrs("per rev")
+    assert attrs["frequency_unit"] == "per rev"
+    assert "per rev" in attrs["long_name"]
+    with pytest.raises(ValueError, match="frequency_unit = 'rpm'"):
+        units.frequency("rpm")

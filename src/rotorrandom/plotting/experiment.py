@@ -12,6 +12,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.units import spectrum_label
+
 __all__ = ["airload_figure", "records_figure", "spectra_figure"]
 
 
@@ -122,7 +124,7 @@ def airload_figure(
         if positive.size:  # zero NNLS coefficients and bounds would stretch the log axis
             ax.set_ylim(positive.min() / 10, positive.max() * 3)
         ax.set_xlim(0, top)
-        ax.set_ylabel(f"S {name}\n[rad^2 per (rad/rev)]", fontsize=8)
+        ax.set_ylabel(f"S {name}\n[{spectrum_label('rad', 'per rev')}]", fontsize=8)
         ax.set_xlabel("omega [per rev] (two-sided)")
         ax.legend(fontsize=8)
     return fig
