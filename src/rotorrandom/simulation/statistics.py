@@ -33,6 +33,8 @@ import scipy.signal
 import xarray as xr
 
 from rotorrandom.errors import InputError
+from rotorrandom.units import frequency_attrs
+from rotorrandom.units import rate as rate_unit
 
 __all__ = ["StatisticsConfig", "StreamingStatistics", "combine", "ensemble_dataset"]
 
@@ -238,7 +240,7 @@ def ensemble_dataset(
             "psd": (("omega", "output"), psd, {**units, "method": "welch, hann, 50 % overlap"}),
             "psd_standard_error": (("omega", "output"), psd_se, units),
             "upcrossings": (("level", "output"), stats.upcrossings.sum(axis=0)),
-            "crossing_rate": (("level", "output"), rate, {"units": units.rate("per rev"),
+            "crossing_rate": (("level", "output"), rate, {"units": rate_unit("per rev"),
                               "long_name": "up-crossing rate [per rad of azimuth]"}),
             "crossing_rate_standard_error": (("level", "output"), rate_se),
             "maximum": (("realization", "output"), stats.maximum),
@@ -246,7 +248,7 @@ def ensemble_dataset(
         },
         coords={
             "output": list(output_names),
-            "omega": ("omega", omega, units.frequency_attrs("per rev")),
+            "omega": ("omega", omega, frequency_attrs("per rev")),
             "azimuth": ("azimuth", azimuth, {"units": "rad"}),
             "level": list(cfg.levels),
             "realization": np.arange(stats.realizations),
