@@ -15,6 +15,7 @@ import xarray as xr
 
 from rotorrandom.errors import CaseError
 from rotorrandom.flapping import FlappingEquation, flapping_variance
+from rotorrandom.provenance import PROVENANCE_KEYS
 from rotorrandom.results import load_dataset
 from rotorrandom.spectra import FirstOrder
 from rotorrandom.sweep import SweepDefinition, load_sweep, point_key, run_sweep
@@ -178,7 +179,9 @@ def test_killed_sweep_resumes_to_the_uninterrupted_result(plugin, tmp_path):
     assert sorted(p.name for p in points.iterdir()) == sorted(
         p.name for p in (tmp_path / "reference" / "points").iterdir()
     )
-    xr.testing.assert_identical(load_dataset(store / "combined.nc"), reference)
+    written = load_dataset(store / "combined.nc")  # the same, but for its provenance attrs
+    written.attrs = {k: v for k, v in written.attrs.items() if k not in PROVENANCE_KEYS}
+    xr.testing.assert_identical(written, reference)
 
 
 def test_existing_scheduler_two_workers_retries_a_dead_worker(plugin, tmp_path):
