@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from pydantic import Field, field_validator, model_validator
 
+from rotorrandom import units
 from rotorrandom.cases.base import CaseFile, CaseModel
 from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER, FlappingEquation
 from rotorrandom.options import FlappingSweepMethod
@@ -82,9 +83,17 @@ class FlappingPoint(CaseModel):
     bandwidth: BANDWIDTH.annotated(  # type: ignore[valid-type]
         description="first-order input bandwidth b [per rev]"
     )
-    intensity: float = Field(default=1.0, gt=0, description="S_alpha(0) [rad^2 per (per rev)]")
+    intensity: float = Field(
+        default=1.0,
+        gt=0,
+        description="S_alpha(0) [rad^2 per (rad/rev)]",
+        json_schema_extra={"unit": units.spectrum("rad", "per rev")},
+    )
     method: FlappingSweepMethod = "harmonic"
-    omega_max: float = Field(default=3.0, gt=0)
+    omega_max: float = Field(
+        default=3.0, gt=0, description="PSD grid end [per rev]",
+        json_schema_extra={"unit": units.frequency("per rev")},
+    )
     omega_points: int = Field(default=61, ge=2)
     realizations: int = Field(default=200, ge=2)
     revolutions: int = Field(default=400, ge=1)

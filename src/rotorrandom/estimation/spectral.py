@@ -26,6 +26,7 @@ import scipy.signal
 import scipy.stats
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
 from rotorrandom.options import FrequencyUnit, check_option
@@ -183,7 +184,7 @@ def _welch_options(function: str, given: dict) -> WelchOptions:
 
 
 def _welch(
-    records: tuple[np.ndarray, ...], sample_rate: float | None, units: str, options: WelchOptions
+    records: tuple[np.ndarray, ...], sample_rate: float | None, unit: str, options: WelchOptions
 ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Checked Welch estimate, two-sided in omega: the PSD of one record, the CSD of two.
 
@@ -207,7 +208,7 @@ def _welch(
     attrs = {
         "sides": "two",
         "frequency_unit": frequency_unit,
-        "units": units,
+        "units": unit,
         "estimator": "Welch (scipy.signal), converted to two-sided in omega",
         "window": window,
         "detrend": str(detrend),
@@ -276,7 +277,7 @@ def psd(
     """
     welch = _welch_options("psd", options)
     frequency_unit = welch["frequency_unit"]
-    psd_units = f"({quantity_unit})^2/({frequency_unit})"
+    psd_units = units.spectrum(quantity_unit, frequency_unit)
     omega, s, attrs = _welch((_check_record(record),), sample_rate, psd_units, welch)
     nd = attrs["effective_averages"]
     # DC (and an even segment's Nyquist) bin of real data: chi-square with half the
@@ -292,9 +293,9 @@ def psd(
         s,
         dims=("omega",),
         coords={
-            "omega": ("omega", omega, {"units": frequency_unit}),
-            "lower": ("omega", lower),
-            "upper": ("omega", upper),
+            "omega": ("omega", omega, units.frequency_attrs(frequency_unit)),
+            "lower": ("omega", lower, {"units": units.spectrum(quantity_unit, frequency_unit)}),
+            "upper": ("omega", upper, {"units": units.spectrum(quantity_unit, frequency_unit)}),
         },
         name="psd",
         attrs=attrs,
@@ -342,9 +343,11 @@ def csd(
     if xa.shape != ya.shape:
         raise RecordError(f"x and y must have the same shape; got {xa.shape} and {ya.shape}")
     welch = _welch_options("csd", options)
-    omega, s, attrs = _welch((xa, ya), sample_rate, f"1/({welch['frequency_unit']})", welch)
+    unit = units.spectrum("1", welch["frequency_unit"])
+    omega, s, attrs = _welch((xa, ya), sample_rate, unit, welch)
     return xr.DataArray(
-        s, dims=("omega",), coords={"omega": omega}, name="csd", attrs=attrs
+        s, dims=("omega",), name="csd", attrs=attrs,
+        coords={"omega": ("omega", omega, units.frequency_attrs(welch["frequency_unit"]))},
     )
 
 
@@ -376,12 +379,13 @@ def coherence(
         gamma2 = np.abs(sxy.values) ** 2 / (sxx.values * syy.values)
         nd = sxy.attrs["effective_averages"]
         err = math.sqrt(2.0) * (1.0 - gamma2) / (np.sqrt(gamma2) * math.sqrt(nd))
-    attrs = {**sxy.attrs, "units": "1"}
+    attrs = {**sxy.attrs, "units": units.DIMENSIONLESS}
     attrs.pop("sides")
     return xr.DataArray(
         gamma2,
         dims=("omega",),
-        coords={"omega": sxy.omega.values, "random_error": ("omega", err)},
+        coords={"omega": ("omega", sxy.omega.values, dict(sxy.omega.attrs)),
+                "random_error": ("omega", err, {"units": units.DIMENSIONLESS})},
         name="coherence",
         attrs=attrs,
     )

@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 from distributed import get_worker, worker_client
 
+from rotorrandom import units
 from rotorrandom.cases.base import CaseModel
 from rotorrandom.cases.sweep import FlappingPoint
 from rotorrandom.errors import InputError
@@ -163,10 +164,12 @@ def flapping_point(params: FlappingPoint) -> xr.Dataset:
         result = flapping_variance(equation, spectrum, "harmonic")
         route: SolutionRoute = "periodic-lyapunov"
         return xr.Dataset(
-            {"variance": ((), float(result.mean), {"units": "rad^2", "method": route})}
+            {"variance": ((), float(result.mean), {"units": units.power("rad", 2),
+                                                    "method": route})}
         )
     omega = np.linspace(0.0, params.omega_max, params.omega_points)
-    units = {"sides": "two", "frequency_unit": "per rev", "units": "rad^2 per (rad/rev)"}
+    psd_attrs = units.spectrum_attrs("rad", "per rev")
+    omega_attrs = units.frequency_attrs("per rev")
     if params.method == "simulation":
         # one ensemble gives both the PSD and the variance with its standard error
         with ensemble_client() as client:
@@ -185,26 +188,27 @@ def flapping_point(params: FlappingPoint) -> xr.Dataset:
         se = result["psd_standard_error"].isel(output=0).values
         return xr.Dataset(
             {
-                "psd": ("omega", np.interp(omega, grid, psd), units),
-                "psd_standard_error": ("omega", np.interp(omega, grid, se), units),
-                "variance": ((), float(result["variance"][0]), {"units": "rad^2"}),
+                "psd": ("omega", np.interp(omega, grid, psd), psd_attrs),
+                "psd_standard_error": ("omega", np.interp(omega, grid, se), psd_attrs),
+                "variance": ((), float(result["variance"][0]), {"units": units.power("rad", 2)}),
                 "variance_standard_error": (
                     (),
                     float(result["variance_standard_error"][0]),
-                    {"units": "rad^2"},
+                    {"units": units.power("rad", 2)},
                 ),
             },
-            coords={"omega": omega},
+            coords={"omega": ("omega", omega, omega_attrs)},
         )
     psd = flapping_psd(equation, spectrum, omega, params.method)
     return xr.Dataset(
         {
-            "psd": ("omega", psd.values, units),
+            "psd": ("omega", psd.values, psd_attrs),
             "variance": (
                 (),
                 2 * float(np.trapezoid(psd.values, omega)),
-                {"units": "rad^2", "note": f"trapezoid over |omega| <= {params.omega_max}"},
+                {"units": units.power("rad", 2),
+                 "note": f"trapezoid over |omega| <= {params.omega_max}"},
             ),
         },
-        coords={"omega": omega},
+        coords={"omega": ("omega", omega, omega_attrs)},
     )

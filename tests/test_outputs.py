@@ -1,0 +1,170 @@
+"""Every NetCDF file a command writes: provenance, CF units, permissions (issue 10, item 6).
+
+Each command that writes NetCDF runs once (small settings) through click's
+``CliRunner`` under umask 022; every ``.nc`` it wrote is opened with xarray and
+checked for ``Conventions``, the provenance attributes, a ``units`` attribute
+that UDUNITS-2 (``cf_units``) parses on every coordinate and variable, and mode
+0644. Written against the command-line interface only (names and options).
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import stat
+from pathlib import Path
+
+import cf_units
+import numpy as np
+import pytest
+import xarray as xr
+from click.testing import CliRunner
+
+from rotorrandom import __version__
+from rotorrandom.cli import main
+
+TINY_SWEEP = """\
+[sweep]
+model = "flapping"
+description = "tiny sweep of the output test"
+
+[grid]
+lock_number = [4.0]
+advance_ratio = [0.0, 0.2]
+bandwidth = [0.5]
+method = ["harmonic"]
+
+[fixed]
+omega_max = 2.0
+omega_points = 9
+"""
+
+# name -> argument list after the sub-command; "{out}" and "{tmp}" are filled in
+RUNS: dict[str, list[str]] = {
+    "spectrum": ["spectrum", "--out", "{out}"],
+    "figure2": ["figure2", "--out", "{out}", "--no-simulation", "--sweep-points", "3"],
+    "modes": ["modes", "--out", "{out}", "--elements", "4", "--speeds", "3"],
+    "bending": ["bending", "--out", "{out}", "--elements", "4"],
+    "approximations": ["approximations", "--out", "{out}", "--elements", "4", "--max-modes", "2"],
+    "rig": ["rig", "--out", "{out}", "--revolutions", "32", "--no-figure"],
+    "analyze": ["analyze", "{tmp}/rig/records.nc", "--out", "{out}", "--bootstrap", "0",
+                "--resolution", "0.25"],
+    "sweep": ["sweep", "{tmp}/sweep.toml", "--out", "{out}", "--workers", "0", "--no-progress"],
+}
+# commands whose inputs are a case file (packaged by default, or given)
+WITH_CASE = {"modes", "bending", "approximations", "rig", "analyze", "sweep"}
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory) -> dict[str, tuple[list[str], Path]]:
+    """Run every command once under umask 022; name -> (arguments, output folder)."""
+    tmp = tmp_path_factory.mktemp("outputs")
+    (tmp / "sweep.toml").write_text(TINY_SWEEP)
+    runner = CliRunner()
+    old = os.umask(0o022)
+    try:
+        done = {}
+        for name, template in RUNS.items():  # rig before analyze
+            args = [a.format(out=tmp / name, tmp=tmp) for a in template]
+            result = runner.invoke(main, args, catch_exceptions=False)
+            assert result.exit_code == 0, f"{name}: {result.output}"
+            done[name] = (args, tmp / name)
+    finally:
+        os.umask(old)
+    return done
+
+
+def _datasets(outputs, name):
+    args, out = outputs[name]
+    files = sorted(out.rglob("*.nc"))
+    assert files, f"{name} wrote no NetCDF file"
+    for path in files:
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            yield args, path, ds
+
+
+def _parses(unit: str) -> bool:
+    try:
+        cf_units.Unit(unit)
+    except ValueError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_provenance_attributes(outputs, name):
+    for args, path, ds in _datasets(outputs, name):
+        attrs = ds.attrs
+        assert attrs["Conventions"] == "CF-1.10", path
+        assert attrs["rotorrandom_version"] == __version__
+        assert attrs["command"] == shlex.join(["rotorrandom", *args])
+        created = np.datetime64(attrs["date_created"].removesuffix("Z"))
+        assert abs(np.datetime64("now") - created) < np.timedelta64(15, "m")
+        assert attrs["history"].splitlines()[-1] == f"{attrs['date_created']} {attrs['command']}"
+        if name in WITH_CASE:
+            case_file = Path(attrs["case_file"].splitlines()[0])
+            assert case_file.is_file()
+            assert attrs["case"].startswith(("# case file:", case_file.read_text()))
+        else:
+            assert "case_file" not in attrs
+            assert attrs["command"] in attrs["case"]
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_units_on_every_coordinate_and_variable(outputs, name):
+    for _, path, ds in _datasets(outputs, name):
+        for var_name, var in ds.variables.items():
+            if var.dtype.kind in "OSU":
+                continue  # labels (method, channel, status ...) have no unit
+            if "no UDUNITS form" in var.attrs.get("long_name", ""):
+                # mass-normalised mode shapes (kg^-1/2): UDUNITS has no fractional powers
+                assert "units" not in var.attrs
+                continue
+            unit = var.attrs.get("units")
+            assert unit is not None, f"{path.name}: {var_name} has no units"
+            assert _parses(str(unit)), f"{path.name}: {var_name} units {unit!r} (UDUNITS-2)"
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_files_respect_the_umask(outputs, name):
+    files = [p for p in outputs[name][1].rglob("*") if p.is_file()]
+    assert files
+    for path in files:
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
+
+
+# ------------------------------------------------------------- the unit builder itself
+QUANTITIES = ["rad", "m", "N m", "Pa", "m/s", "1", "kg m-3"]
+FREQUENCIES = ["rad/s", "per rev", "Hz", "cycles/rev"]
+
+
+@pytest.mark.parametrize("frequency_unit", FREQUENCIES)
+@pytest.mark.parametrize("quantity", QUANTITIES)
+def test_a_spectrum_integrated_over_its_frequency_is_the_quantity_squared(quantity,
+                                                                          frequency_unit):
+    from rotorrandom import units
+
+    density = cf_units.Unit(units.spectrum(quantity, frequency_unit))
+    axis = cf_units.Unit(units.frequency(frequency_unit))
+    squared = cf_units.Unit(units.power(quantity, 2))
+    assert (density * axis).convert(1.0, squared) == pytest.approx(1.0)
+    # the moments m_k carry the frequency to the k-th power; rates are per unit time
+    for k in (0, 1, 2, 4):
+        moment = cf_units.Unit(units.moment(quantity, frequency_unit, k))
+        assert moment.convert(1.0, squared * axis**k) == pytest.approx(1.0)
+    rate = cf_units.Unit(units.rate(frequency_unit))
+    assert (rate * cf_units.Unit(units.time(frequency_unit))).is_dimensionless()
+
+
+def test_per_rev_is_dimensionless_and_rad_per_second_keeps_its_radian():
+    from rotorrandom import units
+
+    assert units.frequency("per rev") == "1"  # rad per rad of azimuth
+    assert cf_units.Unit(units.frequency("rad/s")).definition == "s-1.rad"
+    assert units.spectrum("rad", "per rev") == "rad2"
+    assert units.spectrum_label("rad", "per rev") == "rad^2 per (rad/rev)"
+    attrs = units.frequency_attrs("per rev")
+    assert attrs["frequency_unit"] == "per rev"
+    assert "per rev" in attrs["long_name"]
+    with pytest.raises(ValueError, match="frequency_unit = 'rpm'"):
+        units.frequency("rpm")
