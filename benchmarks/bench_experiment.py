@@ -31,7 +31,8 @@ from _timing import best_of
 
 
 def bench_rig_response() -> None:
-    from rotorrandom.experiment.rig import TeeterRotor, _teeter_response
+    from rotorrandom.experiment.virtual_rig import _teeter_response
+    from rotorrandom.flapping import TeeterRotor
 
     revs, per_rev, psi0 = 50, 32, 0.7
     rotor = TeeterRotor(6.0, 0.8)
@@ -65,7 +66,7 @@ def bench_rig_response() -> None:
 
 
 def bench_matrix() -> None:
-    from rotorrandom.experiment.identification import hat_basis, response_matrix
+    from rotorrandom.experiment.response_basis import hat_basis, response_matrix
     from rotorrandom.flapping import FlappingEquation, flapping_psd
 
     eq = FlappingEquation.from_rotor(6.0, 0.3)
@@ -85,8 +86,9 @@ def bench_matrix() -> None:
 
 
 def bench_formats() -> None:
+    from rotorrandom.cases.rig import RigCase
     from rotorrandom.experiment.formats import read_records, write_records
-    from rotorrandom.experiment.rig import RigCase, run_rig
+    from rotorrandom.experiment.virtual_rig import run_rig
 
     record = run_rig(RigCase())
     with tempfile.TemporaryDirectory() as tmp:

@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
+import xarray.testing as xr_testing
 from click.testing import CliRunner
 from scipy.integrate import quad
 
 from rotorrandom.cases import validate
+from rotorrandom.cases.rig import RigCase
 from rotorrandom.errors import CaseError
 from rotorrandom.experiment.analysis import analyze_records
 from rotorrandom.experiment.formats import read_records
-from rotorrandom.experiment.identification import goodness_of_fit, response_matrix
-from rotorrandom.experiment.rig import RigCase, TeeterRotor, rig_truth, run_rig
+from rotorrandom.experiment.prediction import goodness_of_fit
+from rotorrandom.experiment.response_basis import response_matrix
+from rotorrandom.experiment.virtual_rig import _teeter_response, rig_truth, run_rig
+from rotorrandom.flapping import TeeterRotor
 from rotorrandom.spectra import FirstOrder
 
 
@@ -181,8 +187,6 @@ def test_rig_response_equals_time_stepping_steady_state():
     from scipy.integrate import solve_ivp
     from scipy.interpolate import make_interp_spline
 
-    from rotorrandom.experiment.rig import _teeter_response
-
     revs, per_rev, psi0 = 8, 32, 0.7
     rotor = TeeterRotor(6.0, 0.8)
     m = revs * per_rev
@@ -267,7 +271,6 @@ def test_record_length_check_against_plan():
 def test_rig_response_variance_over_azimuth_equals_periodic_lyapunov():
     """Cyclostationary check: variance against azimuth of the rig's periodic response vs
     the periodic Lyapunov covariance of T-1/T-2 with shaping filters for the inputs."""
-    from rotorrandom.experiment.rig import _teeter_response
     from rotorrandom.simulation import gaussian_record
 
     revs, per_rev = 600, 32
@@ -291,3 +294,149 @@ def test_rig_response_variance_over_azimuth_equals_periodic_lyapunov():
     assert np.abs(z).max() < 4.5  # 64 points, 4.5 sigma
     # the modulation is real: the root-moment variance varies over the revolution
     assert exact[:, 1].max() / exact[:, 1].min() > 1.3
+
+
+# ----------------------------------------------------------------------------- the rig case
+def _write(tmp_path, text: str):
+    path = tmp_path / "case.toml"
+    path.write_text(text)
+    return path
+
+
+def test_packaged_rig_case_is_the_schema_defaults():
+    from rotorrandom.cases.rig import load_rig_case
+
+    # rig_default.toml lists the defaults; it must say what the schema says
+    assert load_rig_case() == RigCase()
+    assert load_rig_case("rig") == RigCase()
+    rotor, gust = RigCase().build()
+    assert rotor == TeeterRotor(6.0, 0.3)
+    # sigma_w = intensity x tunnel speed, U = mu Omega R = 0.3 x 40 x 1.372 m/s
+    assert gust.variance() == pytest.approx((0.1 * 0.3 * 40.0 * 1.372) ** 2, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[rotr]\nlock_number = 5.0\n", r"\[rotr\]: unknown table \(did you mean \[rotor\]\?\)"),
+        ("[probe]\nseparation = 1.0\n", r"\[probe\]: unknown table \(did you mean \[probes\]\?\)"),
+        ("[gust]\nsigma = 1.0\n", r"\[gust\]: unknown table; valid tables: rotor, turbulence"),
+    ],
+)
+def test_unknown_or_misspelt_table_is_refused(tmp_path, text, message):
+    from rotorrandom.cases.rig import load_rig_case
+
+    with pytest.raises(CaseError, match=message):
+        load_rig_case(_write(tmp_path, text))
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        ("[rotor]\nlock_number = true\n", "rotor.lock_number = True"),
+        ("[rotor]\nradius = \"1.3\"\n", "rotor.radius = '1.3'"),
+        ("[rotor]\nrotor_speed = [40.0]\n", "rotor.rotor_speed = [40.0]"),
+        ("[turbulence]\nintensity = false\n", "turbulence.intensity = False"),
+    ],
+)
+def test_bool_string_or_list_for_a_float_is_refused(tmp_path, text, key):
+    from rotorrandom.cases.rig import load_rig_case
+
+    with pytest.raises(CaseError, match=re.escape(key) + ": Input should be a valid number"):
+        load_rig_case(_write(tmp_path, text))
+
+
+def test_lock_number_limit_is_one_rule_for_schema_and_rotor():
+    from rotorrandom.errors import InputError
+
+    with pytest.raises(InputError) as api:
+        TeeterRotor(150.0, 0.3)
+    with pytest.raises(CaseError) as case:
+        validate(RigCase, {"rotor": {"lock_number": 150.0}})
+    assert str(api.value) == "lock_number = 150.0: allowed is a finite number in (0, 100]"
+    assert f"rotor.{api.value}" in str(case.value)
+    # the same for the advance ratio; the rig itself also needs a flow (mu > 0)
+    with pytest.raises(InputError, match=r"advance_ratio = 11.0: allowed is .* in \[0, 10\]"):
+        TeeterRotor(6.0, 11.0)
+    with pytest.raises(CaseError, match=r"rotor.advance_ratio = 11.0: allowed is .* in \[0, 10\]"):
+        validate(RigCase, {"rotor": {"advance_ratio": 11.0}})
+    with pytest.raises(CaseError, match=r"rotor.advance_ratio = 0.0: .*needs a flow"):
+        validate(RigCase, {"rotor": {"advance_ratio": 0.0}})
+    with pytest.raises(CaseError, match=r"rotor.rotor_speed = 0.0: .*spins"):
+        validate(RigCase, {"rotor": {"rotor_speed": 0.0}})
+    # values the rig's old own limits refused (le=30, le=1.0) are now inside the one rule
+    assert validate(RigCase, {"rotor": {"lock_number": 40.0, "advance_ratio": 1.5}})
+
+
+def test_overrides_are_validated_by_the_schema():
+    from rotorrandom.studies.rig import rig_study
+
+    with pytest.raises(CaseError, match=r"record.revolutions = 2: .*greater than or equal to 8"):
+        rig_study(revolutions=2)
+    case = _case(record={"revolutions": 16, "samples_per_rev": 16})
+    assert case.with_record(seed=4, revolutions=None).record == case.record.model_copy(
+        update={"seed": 4}
+    )
+
+
+def test_option_words_are_checked_in_one_phrasing():
+    from rotorrandom.errors import InputError
+    from rotorrandom.experiment.formats import write_records
+    from rotorrandom.experiment.records import validate_record
+
+    record = run_rig(_case(record={"revolutions": 8, "samples_per_rev": 16}))
+    with pytest.raises(InputError, match=r"repair = 'interpolate': allowed values are 'none', "
+                                         r"'interpolate-gaps' \(did you mean 'interpolate-gaps'"):
+        validate_record(record, repair="interpolate")
+    with pytest.raises(InputError, match=r"format = 'hdf5': allowed values are 'netcdf'"):
+        write_records(record, "x.nc", format="hdf5")
+    rotor = TeeterRotor(6.0, 0.3)
+    with pytest.raises(InputError, match=r"method = 'harmonik': .*did you mean 'harmonic'"):
+        rotor.to_periodic_system("harmonik")
+    with pytest.raises(InputError, match=r"method = 'report': allowed values for a TeeterRotor"):
+        response_matrix(rotor, [0.5], np.linspace(0, 2, 5), "report")
+    with pytest.raises(InputError, match=r"channels = \{'flaping': 'B'\}: .*mean 'flapping'"):
+        analyze_records(record, samples_per_rev=16, channels={"flaping": "B"})
+
+
+def test_analysis_takes_the_calibration_from_the_case():
+    """Without the rig attrs in the record, the study uses the case's one calibration."""
+    from rotorrandom.studies.analysis import analysis_study
+
+    case = _case(record={"revolutions": 64, "samples_per_rev": 16, "seed": 1})
+    record = run_rig(case)
+    bare = record.copy()
+    for key in ("strain_per_moment", "probe_separation", "mean_speed"):
+        del bare.attrs[key]
+    kw = {"samples_per_rev": 16, "resolution": 0.25, "methods": ["harmonic"], "bootstrap": 0}
+    full, calibrated = analysis_study(record, case, **kw), analysis_study(bare, case, **kw)
+    assert record.attrs["strain_per_moment"] == case.strain_per_moment
+    xr_testing.assert_identical(full.analysis, calibrated.analysis)
+    where = {"stage": "inference", "method": "harmonic", "output": "teeter"}  # sel has method=
+    assert float(full.fit["chi2_per_dof"].sel(where)) > 0
+    assert "prediction" not in full.fit["stage"].values  # no airload pick-ups
+
+
+def test_cli_bad_case_exits_1_without_output(tmp_path):
+    from rotorrandom.cli import main
+
+    runner = CliRunner()
+    bad = _write(tmp_path, "[rotr]\nlock_number = 5.0\n")
+    res = runner.invoke(main, ["rig", str(bad), "--out", str(tmp_path / "rig"), "--no-figure"])
+    assert res.exit_code == 1
+    assert "[rotr]: unknown table (did you mean [rotor]?)" in res.output
+    assert not (tmp_path / "rig").exists()
+    res = runner.invoke(main, ["rig", "--revolutions", "2", "--out", str(tmp_path / "rig")])
+    assert res.exit_code == 1
+    assert "record.revolutions = 2" in res.output
+    assert not (tmp_path / "rig").exists()
+    good = _write(tmp_path, "[record]\nrevolutions = 16\nsamples_per_rev = 16\n")
+    res = runner.invoke(main, ["rig", str(good), "--out", str(tmp_path / "ok"), "--no-figure",
+                               "--format", "netcdf"])
+    assert res.exit_code == 0, res.output
+    (tmp_path / "case.toml").write_text("[rotor]\nlock_number = true\n")
+    res = runner.invoke(main, ["analyze", str(tmp_path / "ok" / "records.nc"), "--case",
+                               str(tmp_path / "case.toml"), "--out", str(tmp_path / "an")])
+    assert res.exit_code == 1
+    assert "rotor.lock_number = True" in res.output
+    assert not (tmp_path / "an").exists()

@@ -7,18 +7,15 @@ import pytest
 import xarray as xr
 
 from rotorrandom.cases import validate
+from rotorrandom.cases.rig import RigCase
 from rotorrandom.errors import InputError
 from rotorrandom.estimation import psd
 from rotorrandom.experiment.analysis import analyze_records
-from rotorrandom.experiment.identification import (
-    goodness_of_fit,
-    hat_basis,
-    infer_airload_spectrum,
-    response_matrix,
-    welch_kernel,
-)
-from rotorrandom.experiment.rig import RigCase, TeeterRotor, rig_truth, run_rig
-from rotorrandom.flapping import FlappingEquation, flapping_psd
+from rotorrandom.experiment.identification import infer_airload_spectrum
+from rotorrandom.experiment.prediction import goodness_of_fit, predict_response
+from rotorrandom.experiment.response_basis import hat_basis, response_matrix, welch_kernel
+from rotorrandom.experiment.virtual_rig import rig_truth, run_rig
+from rotorrandom.flapping import FlappingEquation, TeeterRotor, flapping_psd
 from rotorrandom.spectra import FirstOrder, Tabulated
 
 NODES = np.linspace(0.0, 3.0, 13)
@@ -165,8 +162,6 @@ def test_bad_arguments_name_themselves():
 
 def test_section_5_1_substantiation_with_measured_airloads():
     """Records with airload pick-ups: responses predicted from the measured load spectra."""
-    from rotorrandom.experiment.identification import predict_response
-
     case = validate(RigCase, {
         "rotor": {"advance_ratio": 0.8},
         "turbulence": {"scale_length": 1.0},
@@ -240,8 +235,6 @@ def test_prediction_from_mean_removed_airload_estimates_at_low_advance_ratio():
     """Section 5.1 at the default rig (mu = 0.3, airload bandwidth U/L ~ 0.1/rev): the
     mean removal of the Welch segments biases the two lowest input bins; left in, the
     1/rev modulation carries the error to the response near 1/rev (bug, fixed)."""
-    from rotorrandom.experiment.identification import predict_response
-
     case = validate(RigCase, {
         "instrumentation": {"airload_pickups": True},
         "record": {"revolutions": 500, "samples_per_rev": 32, "seed": 0},

@@ -43,7 +43,7 @@ _EXPORTS: dict[str, str] = {
     # simulation
     "simulate": "rotorrandom.simulation",
     # Section 5: model tests
-    "run_rig": "rotorrandom.experiment",
+    "run_rig": "rotorrandom.experiment.virtual_rig",
     "read_records": "rotorrandom.experiment",
     "analyze_records": "rotorrandom.experiment",
     "infer_airload_spectrum": "rotorrandom.experiment",

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import click
 
+from rotorrandom import options
+
 __all__ = ["command"]
 
 
@@ -24,11 +26,11 @@ __all__ = ["command"]
 @click.option("--random-error", type=click.FloatRange(min=0, max=1, min_open=True, max_open=True),
               default=0.2, show_default=True,
               help="Wanted normalised random error of the spectra (record-length check).")
-@click.option("--repair", type=click.Choice(["none", "interpolate-gaps"]), default="none",
+@click.option("--repair", type=click.Choice(options.choices(options.Repair)), default="none",
               show_default=True, help="Fill short gaps/NaN runs by linear interpolation.")
 @click.option("--method", "methods", multiple=True,
-              type=click.Choice(["harmonic", "constant", "averaged"]),
-              default=("harmonic", "constant", "averaged"), show_default=True,
+              type=click.Choice(options.choices(options.TeeterMethod)),
+              default=options.choices(options.TeeterMethod), show_default=True,
               help="Model methods for the airload inference (repeatable).")
 @click.option("--omega-max", type=click.FloatRange(min=0.5), default=4.0, show_default=True,
               help="Fit the response spectra up to this frequency [per rev].")
@@ -45,15 +47,11 @@ def command(records: Path, case: Path | None, out: Path, samples_per_rev: int,
             omega_max: float, nodes: int, seed: int, bootstrap: int,
             channel_map: tuple[str, ...]) -> None:
     """Analyse RECORDS (NetCDF, CSV or UFF 58) of a see-saw rotor test."""
-    import numpy as np
-
     from rotorrandom.commands._common import echo_written, user_errors
-    from rotorrandom.experiment.analysis import analyze_records
     from rotorrandom.experiment.formats import read_records
-    from rotorrandom.experiment.identification import infer_airload_spectrum, predict_response
-    from rotorrandom.experiment.rig import TeeterRotor, load_rig_case
     from rotorrandom.plotting.experiment import airload_figure, spectra_figure
     from rotorrandom.results import load_dataset, save_dataset, save_figure
+    from rotorrandom.studies.analysis import analysis_study
 
     channels = {}
     for item in channel_map:
@@ -63,17 +61,11 @@ def command(records: Path, case: Path | None, out: Path, samples_per_rev: int,
         channels[standard.strip()] = name.strip()
     with user_errors():
         record = read_records(records, repair=repair)
-        rig = load_rig_case(case)
-        if "strain_per_moment" not in record.attrs:
-            stiffness = rig.rotor.youngs_modulus * rig.rotor.root_section_modulus
-            record.attrs["strain_per_moment"] = (
-                rig.flap_inertia * rig.rotor.rotor_speed**2 / stiffness
-            )
-        for key in ("probe_separation", "mean_speed"):
-            record.attrs.setdefault(key, getattr(rig, key))
-        analysis = analyze_records(record, samples_per_rev=samples_per_rev,
-                                   resolution=resolution, random_error=random_error,
-                                   repair=repair, channels=channels)
+        study = analysis_study(record, case, samples_per_rev=samples_per_rev,
+                               resolution=resolution, random_error=random_error, repair=repair,
+                               methods=methods, omega_max=omega_max, nodes=nodes, seed=seed,
+                               bootstrap=bootstrap, channels=channels)
+    analysis, fit = study.analysis, study.fit
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(analysis, out / "analysis.nc")
     save_figure(spectra_figure(analysis), out / "spectra.png", dpi=110)
@@ -83,57 +75,35 @@ def command(records: Path, case: Path | None, out: Path, samples_per_rev: int,
     if "scale_length" in analysis.attrs:
         click.echo(f"hot-wire scale length {analysis.attrs['scale_length']:.3g} "
                    f"+- {analysis.attrs['scale_length_error']:.2g} m (IEC exponential coherence)")
-    lock = float(record.attrs.get("lock_number", rig.rotor.lock_number))
-    mu = float(record.attrs.get("advance_ratio", rig.rotor.advance_ratio))
-    with user_errors():
-        rotor = TeeterRotor(lock, mu)
-    omega = analysis["omega"].values
-    band = (omega >= 2 * resolution) & (omega <= omega_max)
-    outputs = [v for v in ("teeter", "root_moment") if v in analysis.data_vars]
-    measured = analysis[outputs].sel(omega=omega[band])
-    grid = np.linspace(0.0, omega_max, nodes)
-    results = {}
-    click.echo(f"airload inference, Lock number {lock:g}, advance ratio {mu:g}, "
-               f"outputs {outputs}:")
-    for method in methods:
-        with user_errors(f"method {method}: "):
-            res = infer_airload_spectrum(measured, rotor, grid, method, rng=seed,
-                                         bootstrap=bootstrap)
-        results[method] = res
+    outputs = [str(name) for name in fit["output"].values]
+    click.echo(f"airload inference, Lock number {fit.attrs['lock_number']:g}, advance ratio "
+               f"{fit.attrs['advance_ratio']:g}, outputs {outputs}:")
+    for method, res in study.airloads.items():
         save_dataset(res, out / f"airload_{method}.nc")
-        fits = [_fit_summary(name, res["fitted"].sel(output=name).values,
-                             res["measured"].sel(output=name).values, measured[name])
-                for name in outputs]
         variances = ", ".join(
             f"{inp} {float(res['band_variance'].sel(input=inp)):.3g} "
             f"[{float(res['band_variance_lower'].sel(input=inp)):.3g}, "
             f"{float(res['band_variance_upper'].sel(input=inp)):.3g}]"
             for inp in res["input"].values
         )
-        click.echo(f"  {method:>9}: {'; '.join(fits)}; band variance {variances} rad^2")
-    if {"alpha_antisymmetric", "alpha_symmetric"} <= set(analysis.data_vars):
+        click.echo(f"  {method:>9}: {_fits(fit, 'inference', method)}; "
+                   f"band variance {variances} rad^2")
+    if "prediction" in fit["stage"].values:
         click.echo("Section 5.1: responses predicted from the measured airload spectra:")
-        inputs = analysis[["alpha_antisymmetric", "alpha_symmetric"]]
-        for method in methods:
-            with user_errors(f"method {method}: "):
-                pred = predict_response(rotor, inputs, omega[band], method)
-            fits = [_fit_summary(name, pred[name].values, measured[name].values,
-                                 measured[name], pred[f"{name}_variance"].values)
-                    for name in outputs]
-            click.echo(f"  {method:>9}: {'; '.join(fits)}")
+        for method in study.airloads:
+            click.echo(f"  {method:>9}: {_fits(fit, 'prediction', method)}")
     truth = None
     if (records.parent / "truth.nc").is_file():
         truth = load_dataset(records.parent / "truth.nc")
-    save_figure(airload_figure(results, truth), out / "airload.png", dpi=110)
+    save_figure(airload_figure(study.airloads, truth), out / "airload.png", dpi=110)
     echo_written(out)
 
 
-def _fit_summary(name, predicted, measured, estimate, predicted_variance=None) -> str:
-    """``name chi2/dof .., LSD .. dB`` of a predicted against a measured spectrum.
-
-    ``estimate`` is the measured spectrum's DataArray (its ``attrs["dof"]``).
-    """
-    from rotorrandom.experiment.identification import goodness_of_fit
-
-    g = goodness_of_fit(predicted, measured, float(estimate.attrs["dof"]), predicted_variance)
-    return f"{name} chi2/dof {g['chi2_per_dof']:.2f}, LSD {g['log_spectral_distance_db']:.2f} dB"
+def _fits(fit, stage: str, method: str) -> str:
+    """``name chi2/dof .., LSD .. dB; ...`` of one stage and method of the study's ``fit``."""
+    sel = fit.sel({"stage": stage, "method": method})  # dict: sel has its own method=
+    return "; ".join(
+        f"{name} chi2/dof {float(sel['chi2_per_dof'].sel(output=name)):.2f}, "
+        f"LSD {float(sel['log_spectral_distance_db'].sel(output=name)):.2f} dB"
+        for name in fit["output"].values
+    )

@@ -6,9 +6,9 @@ from pathlib import Path
 
 import click
 
-__all__ = ["command"]
+from rotorrandom import options
 
-_SUFFIX = {"netcdf": "nc", "csv": "csv", "uff": "uff"}
+__all__ = ["command"]
 
 
 @click.command("rig")
@@ -16,8 +16,9 @@ _SUFFIX = {"netcdf": "nc", "csv": "csv", "uff": "uff"}
                                                         path_type=Path))
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
               default="out/rig", show_default=True, help="Folder for the record files.")
-@click.option("--format", "formats", multiple=True, type=click.Choice(sorted(_SUFFIX)),
-              default=("netcdf", "csv", "uff"), show_default=True,
+@click.option("--format", "formats", multiple=True,
+              type=click.Choice(options.choices(options.RecordFormat)),
+              default=options.choices(options.RecordFormat), show_default=True,
               help="File formats to write (repeat the option for several).")
 @click.option("--revolutions", type=int, default=None,
               help="Override [record] revolutions of the case.")
@@ -30,28 +31,17 @@ def command(case: Path | None, out: Path, formats: tuple[str, ...], revolutions:
 
     CASE is a rig TOML file (default: the packaged rig_default.toml).
     """
-    import numpy as np
-
-    from rotorrandom.cases import validate
     from rotorrandom.commands._common import echo_written, user_errors
-    from rotorrandom.experiment.formats import write_records
-    from rotorrandom.experiment.rig import RigCase, load_rig_case, rig_truth, run_rig
+    from rotorrandom.experiment.formats import SUFFIX, write_records
     from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.studies.rig import rig_study
 
     with user_errors():
-        rig = load_rig_case(case)
-        overrides = {k: v for k, v in (("revolutions", revolutions), ("seed", seed))
-                     if v is not None}
-        if overrides:
-            data = rig.model_dump()
-            data["record"].update(overrides)
-            rig = validate(RigCase, data, source="rig case with command-line overrides")
-        record = run_rig(rig)
+        record, truth = rig_study(case, revolutions=revolutions, seed=seed)
     out.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
-        write_records(record, out / f"records.{_SUFFIX[fmt]}")
-    nyquist = rig.record.samples_per_rev / 2
-    save_dataset(rig_truth(rig, np.linspace(0, nyquist, 1024)), out / "truth.nc")
+        write_records(record, out / f"records{SUFFIX[fmt]}")
+    save_dataset(truth, out / "truth.nc")
     if figure:
         from rotorrandom.plotting.experiment import records_figure
 

@@ -3,7 +3,10 @@
 * :mod:`~rotorrandom.experiment.records` — the record schema and its validation;
 * :mod:`~rotorrandom.experiment.formats` — NetCDF, CSV and UFF 58 read and write;
 * :mod:`~rotorrandom.experiment.azimuth` — resampling to azimuth from the 1/rev pulse;
-* :mod:`~rotorrandom.experiment.rig` — the virtual test rig (teetering rotor, hot wires);
+* :mod:`~rotorrandom.experiment.inflow` — the rig's turbulence as the hot wires see it;
+* :mod:`~rotorrandom.experiment.virtual_rig` — the virtual test rig's records (import
+  ``run_rig`` and ``rig_truth`` from there; its case is :mod:`rotorrandom.cases.rig`,
+  its rotor :class:`rotorrandom.flapping.TeeterRotor`);
 * :mod:`~rotorrandom.experiment.analysis` — spectra, coherence, azimuth statistics;
 * :mod:`~rotorrandom.experiment.response_basis` — the model's response to a hat basis
   of the input spectrum;
@@ -23,21 +26,12 @@ from rotorrandom.experiment.analysis import (
 from rotorrandom.experiment.azimuth import azimuth_series, pulse_times, to_azimuth
 from rotorrandom.experiment.formats import read_records, write_records
 from rotorrandom.experiment.identification import infer_airload_spectrum
+from rotorrandom.experiment.inflow import hotwire_coherence
 from rotorrandom.experiment.prediction import goodness_of_fit
 from rotorrandom.experiment.records import make_record, validate_record
 from rotorrandom.experiment.response_basis import response_matrix
-from rotorrandom.experiment.rig import (
-    RigCase,
-    TeeterRotor,
-    hotwire_coherence,
-    load_rig_case,
-    rig_truth,
-    run_rig,
-)
 
 __all__ = [
-    "RigCase",
-    "TeeterRotor",
     "analyze_records",
     "azimuth_series",
     "azimuth_statistics",
@@ -45,14 +39,11 @@ __all__ = [
     "goodness_of_fit",
     "hotwire_coherence",
     "infer_airload_spectrum",
-    "load_rig_case",
     "make_record",
     "pulse_times",
     "read_records",
     "record_length_check",
     "response_matrix",
-    "rig_truth",
-    "run_rig",
     "to_azimuth",
     "validate_record",
     "write_records",

@@ -25,6 +25,7 @@ infer_airload_spectrum` takes for the teetering rotor.
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -35,16 +36,24 @@ from scipy.optimize import least_squares
 
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.experiment.azimuth import azimuth_series, to_azimuth
+from rotorrandom.experiment.inflow import (
+    IEC_COHERENCE_DECAY,
+    IEC_COHERENCE_SCALE,
+    PROBE_SEPARATION,
+    coherence_band,
+    hotwire_coherence,
+)
 from rotorrandom.experiment.records import (
     AIRLOADS,
     AZIMUTH_PULSE,
     FLAPPING,
     HOTWIRES,
     ROOT_STRAIN,
-    Repair,
     validate_record,
 )
-from rotorrandom.experiment.rig import IEC_COHERENCE_DECAY, IEC_COHERENCE_SCALE, hotwire_coherence
+from rotorrandom.options import Repair
+from rotorrandom.quantities import check_integer
+from rotorrandom.spectra.models import AIRSPEED
 
 __all__ = [
     "analyze_records",
@@ -74,8 +83,9 @@ def azimuth_statistics(resampled: xr.Dataset, bins: int = 16) -> xr.Dataset:
         makes the true errors somewhat larger for lightly damped responses).
     """
     n = int(resampled.attrs["samples_per_rev"])
-    if isinstance(bins, bool) or not isinstance(bins, int) or bins < 1 or n % bins:
-        raise InputError(f"bins = {bins!r}: must be a positive divisor of samples_per_rev={n}")
+    bins = check_integer("bins", bins, minimum=1)
+    if n % bins:
+        raise InputError(f"bins = {bins!r}: allowed is a divisor of samples_per_rev = {n}")
     revs = resampled.sizes["revolution"]
     if revs < 3:
         raise RecordError(f"record has {revs} revolutions; azimuth statistics need at least 3")
@@ -116,7 +126,7 @@ def fit_scale_length(
     Least-squares fit (:func:`scipy.optimize.least_squares`) of the expected
     estimate ``E[gamma_hat^2] = rho^2 + (1 - rho^2)^2 / n_d`` (the bias of the
     coherence estimate, Bendat & Piersol eq. 9.76) with ``rho`` of
-    :func:`~rotorrandom.experiment.rig.hotwire_coherence`, weighted by the
+    :func:`~rotorrandom.experiment.inflow.hotwire_coherence`, weighted by the
     estimate's standard deviation at the model, ``rho^2 eps + 1/n_d`` with the
     normalised random error ``eps = sqrt(2)(1 - rho^2)/(|rho| sqrt(n_d))`` (B&P eq.
     9.73), i.e. ``sqrt(2)(1 - rho^2)|rho|/sqrt(n_d)``, plus ``1/n_d`` so that bins
@@ -142,13 +152,11 @@ def fit_scale_length(
         ``scale_length`` [m], ``standard_error`` [m] (from the Jacobian, scaled by
         the fit's reduced chi-square when that exceeds 1), ``chi2_per_dof``, ``bins``.
     """
-    if not (np.isfinite(separation) and separation > 0):
-        raise InputError(f"separation = {separation!r}: must be > 0 m")
-    if not (np.isfinite(mean_speed) and mean_speed > 0):
-        raise InputError(f"mean_speed = {mean_speed!r}: must be > 0 m/s")
+    separation = PROBE_SEPARATION.check(separation)
+    mean_speed = AIRSPEED.check(mean_speed, "mean_speed")
     nd = float(coherence.attrs["effective_averages"])
     w = np.asarray(coherence["omega"].values)
-    top = 2 * np.pi * mean_speed * 3.0 / (IEC_COHERENCE_DECAY * separation)
+    top = coherence_band(separation, mean_speed)
     keep = (w > 0) & (w <= top)
     if keep.sum() < 3:
         raise RecordError(
@@ -330,7 +338,12 @@ def analyze_records(
     if channels:
         unknown = [k for k in channels if k not in names]
         if unknown:
-            raise InputError(f"channels: unknown standard name(s) {unknown}; allowed {list(names)}")
+            near = difflib.get_close_matches(str(unknown[0]), list(names), n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise InputError(
+                f"channels = {dict(channels)!r}: allowed keys are the standard names "
+                f"{', '.join(map(repr, names))}; {unknown[0]!r} is not one{hint}"
+            )
         names.update(channels)
     record = validate_record(
         record, required=[names["flapping"], names["azimuth_pulse"]], repair=repair,
@@ -380,8 +393,8 @@ def analyze_records(
         hres = hotwire_resolution
         if hres is None and {"probe_separation", "mean_speed"} <= set(record.attrs):
             # ten bins below the fitted range of fit_scale_length
-            hres = (2 * np.pi * float(record.attrs["mean_speed"]) * 3.0
-                    / (IEC_COHERENCE_DECAY * float(record.attrs["probe_separation"]))) / 10
+            hres = coherence_band(float(record.attrs["probe_separation"]),
+                                  float(record.attrs["mean_speed"])) / 10
         elif hres is None:
             hres = resolution * attrs["rotor_speed"]
         hk = {"resolution": hres, "frequency_unit": "rad/s"}

@@ -23,32 +23,32 @@ import io
 import json
 import os
 from pathlib import Path
-from typing import Literal, get_args
 
 import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
-from rotorrandom.experiment.records import Repair, validate_record
+from rotorrandom.experiment.records import validate_record
+from rotorrandom.options import RecordFormat, Repair, check_option, choices
 from rotorrandom.results import atomic_path, load_dataset, save_dataset
 
-__all__ = ["RecordFormat", "read_records", "write_records"]
+__all__ = ["SUFFIX", "read_records", "write_records"]
 
-RecordFormat = Literal["netcdf", "csv", "uff"]
-_FORMATS = get_args(RecordFormat)
+#: The suffix a record of each format is written with.
+SUFFIX: dict[str, str] = {"netcdf": ".nc", "csv": ".csv", "uff": ".uff"}
+#: Suffixes a format is recognised by on reading.
 _SUFFIXES = {".nc": "netcdf", ".nc4": "netcdf", ".csv": "csv", ".uff": "uff", ".unv": "uff"}
 
 
 def _format_of(path: Path, fmt: str | None) -> str:
     if fmt is not None:
-        if fmt not in _FORMATS:
-            raise InputError(f"format = {fmt!r}: allowed values are {list(_FORMATS)}")
-        return fmt
+        return check_option("format", fmt, RecordFormat)
     found = _SUFFIXES.get(path.suffix.lower())
     if found is None:
         raise InputError(
-            f"path = {str(path)!r}: cannot tell the format from suffix {path.suffix!r}; "
-            f"use one of {sorted(_SUFFIXES)} or give format= one of {list(_FORMATS)}"
+            f"path = {str(path)!r}: allowed is a file name with suffix "
+            f"{', '.join(_SUFFIXES)} (or give format=, one of "
+            f"{', '.join(map(repr, choices(RecordFormat)))})"
         )
     return found
 
@@ -315,9 +315,6 @@ def _read_uff(path: Path) -> xr.Dataset:
         unit = str(s.get("ordinate_axis_units_lab", "")).strip() or "1"
         long_name = str(s.get("id2", name)).strip() or name
         data[name] = ("time", values.astype(float), {"units": unit, "long_name": long_name})
-    fs = float(attrs["sample_rate"])
-    if abs(fs * float(series[0]["abscissa_inc"]) - 1.0) < 1e-4:  # header agrees to 5 digits
-        time = float(time[0]) + np.arange(time.size) / fs
     fs = float(attrs["sample_rate"])
     if abs(fs * float(series[0]["abscissa_inc"]) - 1.0) < 1e-4:  # header agrees to 5 digits
         time = float(time[0]) + np.arange(time.size) / fs

@@ -36,8 +36,6 @@ separately as the difference between the fitted and the measured spectra.
 The forward map (hat basis, response matrix) is
 :mod:`rotorrandom.experiment.response_basis`; predictions from measured inputs
 and their goodness of fit (Section 5.1) are :mod:`rotorrandom.experiment.prediction`.
-Both are re-exported here, so ``rotorrandom.experiment.identification`` offers the
-names it always did.
 """
 
 from __future__ import annotations
@@ -50,26 +48,13 @@ import xarray as xr
 from scipy.optimize import nnls
 
 from rotorrandom.errors import InputError
-from rotorrandom.experiment.prediction import _dof_of, goodness_of_fit, predict_response
-from rotorrandom.experiment.response_basis import (
-    IdentificationMethod,
-    _check_nodes,
-    hat_basis,
-    model_io,
-    response_matrix,
-    welch_kernel,
-)
+from rotorrandom.experiment.prediction import _dof_of
+from rotorrandom.experiment.response_basis import _check_nodes, model_io, response_matrix
+from rotorrandom.options import IdentificationMethod
+from rotorrandom.quantities import check_integer, check_number
+from rotorrandom.randomness import as_generator
 
-__all__ = [
-    "IdentificationMethod",
-    "goodness_of_fit",
-    "hat_basis",
-    "infer_airload_spectrum",
-    "model_io",
-    "predict_response",
-    "response_matrix",
-    "welch_kernel",
-]
+__all__ = ["infer_airload_spectrum"]
 
 
 def _second_difference(n: int) -> np.ndarray:
@@ -110,7 +95,7 @@ def infer_airload_spectrum(
         ``I_b Omega^2``), each with ``attrs["dof"]`` unless ``dof`` is given.
     model : FlappingEquation, TeeterRotor or PeriodicSystem
         The linear rotor model (Section 3 flapping equation, the teeter rotor of
-        :mod:`rotorrandom.experiment.rig`, or any periodic system).
+        the Section 5.2 rig, or any periodic system).
     nodes : array_like
         Hat-function nodes [per rev], from 0.
     method : {"harmonic", "constant", "report", "averaged"}
@@ -147,12 +132,9 @@ def infer_airload_spectrum(
         ``measured(output, omega)``; attrs ``method``, ``regularization``,
         ``chi2_per_dof``, ``sides="two"``, ``frequency_unit="per rev"``.
     """
-    from rotorrandom.simulation._random import as_generator
-
     if not isinstance(measured, xr.Dataset) or "omega" not in measured.coords:
         raise InputError("measured: must be an xarray.Dataset of PSDs over 'omega' [per rev]")
-    if isinstance(bootstrap, bool) or not isinstance(bootstrap, int) or bootstrap < 0:
-        raise InputError(f"bootstrap = {bootstrap!r}: must be an integer >= 0")
+    bootstrap = check_integer("bootstrap", bootstrap, minimum=0)
     inputs, model_outputs, _ = model_io(model)
     if outputs is None:
         outputs = [o for o in model_outputs if o in measured.data_vars]
@@ -229,9 +211,7 @@ def infer_airload_spectrum(
                 break
         lam_rel = chosen
     else:
-        if not (np.isfinite(regularization) and regularization >= 0):
-            raise InputError(f"regularization = {regularization!r}: must be a number >= 0")
-        lam_rel = float(regularization)
+        lam_rel = check_number("regularization", regularization, minimum=0.0)
     x = _solve(wd, wt, reg, lam_rel * base)
     fitted = (wd @ x) / weight
     coef = x / scale

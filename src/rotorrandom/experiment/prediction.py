@@ -18,11 +18,9 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.experiment.response_basis import (
-    IdentificationMethod,
-    model_io,
-    response_matrix,
-)
+from rotorrandom.experiment.response_basis import model_io, response_matrix
+from rotorrandom.options import IdentificationMethod
+from rotorrandom.quantities import check_number
 
 __all__ = ["goodness_of_fit", "predict_response"]
 
@@ -70,7 +68,7 @@ def predict_response(
     ----------
     model : FlappingEquation, TeeterRotor or PeriodicSystem
         The linear rotor model (Section 3 flapping equation, the teeter rotor of
-        :mod:`rotorrandom.experiment.rig`, or any periodic system).
+        the Section 5.2 rig, or any periodic system).
     inputs : xarray.Dataset
         One variable per model input over ``omega`` [per rev] starting at 0, each
         with ``attrs["dof"]`` (as :func:`~rotorrandom.experiment.analysis.analyze_records`
@@ -141,8 +139,7 @@ def goodness_of_fit(
         raise InputError(f"predicted, measured: need equal non-empty shapes; {p.shape}, {m.shape}")
     if np.any(p <= 0) or np.any(m <= 0) or not (np.all(np.isfinite(p)) and np.all(np.isfinite(m))):
         raise InputError("predicted, measured: must be positive and finite")
-    if not (np.isfinite(dof) and dof > 0):
-        raise InputError(f"dof = {dof!r}: must be > 0")
+    dof = check_number("dof", dof, minimum=0.0, minimum_open=True)
     variance = p**2 * (2.0 / dof)
     if predicted_variance is not None:
         extra = np.asarray(predicted_variance, dtype=float).reshape(-1)

@@ -20,12 +20,13 @@ channel and what is wrong, unless the user asked for the documented repair
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Literal, get_args
 
 import numpy as np
 import xarray as xr
 
-from rotorrandom.errors import InputError, RecordError
+from rotorrandom.errors import RecordError
+from rotorrandom.options import Repair, check_option
+from rotorrandom.quantities import check_integer
 
 __all__ = [
     "AIRLOADS",
@@ -33,7 +34,6 @@ __all__ = [
     "FLAPPING",
     "HOTWIRES",
     "ROOT_STRAIN",
-    "Repair",
     "make_record",
     "validate_record",
 ]
@@ -44,9 +44,6 @@ AZIMUTH_PULSE = "azimuth_pulse"
 HOTWIRES = ("hotwire_1", "hotwire_2")
 #: Section 5.1: blade angle of attack at 0.7 R from pressure pick-ups, one per blade.
 AIRLOADS = ("airload_1", "airload_2")
-
-Repair = Literal["none", "interpolate-gaps"]
-_REPAIRS = get_args(Repair)
 
 # Relative tolerance on sample spacing: a step differing from 1/sample_rate by
 # more than this fraction is a timing error (clock jitter of real acquisition
@@ -118,9 +115,9 @@ def _sample_rate(value: object) -> float:
     try:
         fs = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
-        raise RecordError(f"sample_rate = {value!r}: must be a positive number [Hz]") from None
+        raise RecordError(f"sample_rate = {value!r}: allowed is a finite number > 0 [Hz]") from None
     if not (np.isfinite(fs) and fs > 0):
-        raise RecordError(f"sample_rate = {value!r}: must be a positive number [Hz]")
+        raise RecordError(f"sample_rate = {value!r}: allowed is a finite number > 0 [Hz]")
     return fs
 
 
@@ -181,10 +178,8 @@ def validate_record(
     RecordError
         Naming the channel (or ``time``) and what is wrong.
     """
-    if repair not in _REPAIRS:
-        raise InputError(f"repair = {repair!r}: allowed values are {list(_REPAIRS)}")
-    if isinstance(max_gap, bool) or not isinstance(max_gap, int | np.integer) or max_gap < 1:
-        raise InputError(f"max_gap = {max_gap!r}: must be a positive integer (samples)")
+    check_option("repair", repair, Repair)
+    max_gap = check_integer("max_gap", max_gap, minimum=1)
     if not isinstance(record, xr.Dataset):
         raise RecordError(f"record: must be an xarray.Dataset, got {type(record).__name__}")
     if "time" not in record.coords or record["time"].ndim != 1:

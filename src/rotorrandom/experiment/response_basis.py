@@ -16,24 +16,23 @@ the spectral window of the Welch estimates it is compared with
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
+from rotorrandom.flapping import FlappingEquation, TeeterRotor, flapping_psd
+from rotorrandom.options import IdentificationMethod, TeeterMethod, check_option, choices
+from rotorrandom.periodic import PeriodicSystem, harmonic_transfer
+from rotorrandom.spectra import Tabulated
 
 __all__ = [
-    "IdentificationMethod",
     "hat_basis",
     "model_io",
     "response_matrix",
     "welch_kernel",
 ]
-
-IdentificationMethod = Literal["harmonic", "constant", "report", "averaged"]
-_ALL_METHODS = ("harmonic", "constant", "report", "averaged")
-
 
 def model_io(model: Any) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
     """Input names, output names and allowed methods of a model.
@@ -42,23 +41,19 @@ def model_io(model: Any) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, .
     ----------
     model : FlappingEquation, TeeterRotor or PeriodicSystem
         The linear rotor model (Section 3 flapping equation, the teeter rotor of
-        :mod:`rotorrandom.experiment.rig`, or any periodic system).
+        the Section 5.2 rig, or any periodic system).
 
     Returns
     -------
     inputs, outputs, methods : tuple of str
     """
-    from rotorrandom.experiment.rig import TeeterRotor
-    from rotorrandom.flapping import FlappingEquation
-    from rotorrandom.periodic import PeriodicSystem
-
     if isinstance(model, FlappingEquation):
         return ("alpha",), ("flapping",), ("harmonic", "constant", "report")
     if isinstance(model, TeeterRotor):
         return (
             ("alpha_antisymmetric", "alpha_symmetric"),
             ("teeter", "root_moment"),
-            ("harmonic", "constant", "averaged"),
+            choices(TeeterMethod),
         )
     if isinstance(model, PeriodicSystem):
         return tuple(model.input_names), tuple(model.output_names), ("harmonic",)
@@ -69,11 +64,12 @@ def model_io(model: Any) -> tuple[tuple[str, ...], tuple[str, ...], tuple[str, .
 
 
 def _check_method(model: Any, method: str) -> None:
+    check_option("method", method, IdentificationMethod)
     _, _, allowed = model_io(model)
     if method not in allowed:
         raise InputError(
-            f"method = {method!r}: allowed for {type(model).__name__} are {list(allowed)}"
-            + ("" if method in _ALL_METHODS else f" (all methods: {list(_ALL_METHODS)})")
+            f"method = {method!r}: allowed values for a {type(model).__name__} are "
+            f"{', '.join(map(repr, allowed))}"
         )
 
 
@@ -102,8 +98,6 @@ def hat_basis(nodes: Any, k: int):
     rotorrandom.spectra.Tabulated
         Two-sided, even, zero beyond the last node.
     """
-    from rotorrandom.spectra import Tabulated
-
     w = _check_nodes(nodes)
     values = np.zeros(w.size)
     values[k] = 1.0
@@ -129,8 +123,6 @@ def _hat_values(nodes: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 def _harmonic_matrix(system, omega: np.ndarray, nodes: np.ndarray, harmonics: int) -> np.ndarray:
     """M[p, i, j, k] = sum_n |G_n(w_i - n)_pj|^2 phi_k(w_i - n) (exact, uncorrelated inputs)."""
-    from rotorrandom.periodic import harmonic_transfer
-
     n_range = np.arange(-harmonics, harmonics + 1)
     nu = (omega[:, None] - n_range[None, :]).reshape(-1)
     g = harmonic_transfer(system, nu, harmonics)  # (n_w * (2N+1), 2N+1, p, m)
@@ -186,7 +178,7 @@ def response_matrix(
     ----------
     model : FlappingEquation, TeeterRotor or PeriodicSystem
         The linear rotor model (Section 3 flapping equation, the teeter rotor of
-        :mod:`rotorrandom.experiment.rig`, or any periodic system).
+        the Section 5.2 rig, or any periodic system).
     omega : array_like
         Output frequencies [per rev].
     nodes : array_like
@@ -217,9 +209,6 @@ def response_matrix(
     xarray.DataArray
         Dims ``(output, omega, input, node)``.
     """
-    from rotorrandom.experiment.rig import TeeterRotor
-    from rotorrandom.flapping import FlappingEquation, flapping_psd
-
     _check_method(model, method)
     inputs, outputs, _ = model_io(model)
     w = np.atleast_1d(np.asarray(omega, dtype=float))

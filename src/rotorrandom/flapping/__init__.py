@@ -1,4 +1,5 @@
-"""Random flapping of a rigid blade with periodic coefficients (report Section 3, App. B)."""
+"""Random flapping of a rigid blade with periodic coefficients (report Section 3, App. B),
+and the teetering rotor of the Section 5.2 test rig."""
 
 from rotorrandom.flapping.crossings import flapping_crossing_rate
 from rotorrandom.flapping.equation import (
@@ -14,6 +15,7 @@ from rotorrandom.flapping.methods import (
     simulation_estimates,
 )
 from rotorrandom.flapping.report_method import ReportSolution, solve_report_method
+from rotorrandom.flapping.teeter import TeeterRotor
 
 __all__ = [
     "LINEAR_THEORY_ADVANCE_RATIO",
@@ -21,6 +23,7 @@ __all__ = [
     "FlappingMethod",
     "FlappingVariance",
     "ReportSolution",
+    "TeeterRotor",
     "angle_of_attack_spectrum",
     "flapping_crossing_rate",
     "flapping_psd",

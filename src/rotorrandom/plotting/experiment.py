@@ -12,6 +12,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.experiment.inflow import hotwire_coherence
+
 __all__ = ["airload_figure", "records_figure", "spectra_figure"]
 
 
@@ -72,8 +74,6 @@ def spectra_figure(analysis: xr.Dataset) -> Figure:
         wt = analysis["omega_time"].values
         ax.plot(wt, analysis["hotwire_coherence"], ".", label="measured")
         if {"scale_length", "probe_separation", "mean_speed"} <= set(analysis.attrs):
-            from rotorrandom.experiment.rig import hotwire_coherence
-
             rho = hotwire_coherence(wt, analysis.attrs["probe_separation"],
                                     analysis.attrs["scale_length"], analysis.attrs["mean_speed"])
             ax.plot(wt, rho**2, label=f"fit, L = {analysis.attrs['scale_length']:.2f} m")
@@ -95,7 +95,8 @@ def airload_figure(
         Method -> output of
         :func:`rotorrandom.experiment.identification.infer_airload_spectrum`.
     truth : xarray.Dataset, optional
-        Known input spectra over ``omega`` (e.g. :func:`rotorrandom.experiment.rig.rig_truth`).
+        Known input spectra over ``omega``
+        (e.g. :func:`rotorrandom.experiment.virtual_rig.rig_truth`).
 
     Returns
     -------

@@ -42,7 +42,7 @@ import scipy.linalg
 import xarray as xr
 
 from rotorrandom.errors import InputError, UnstableSystemError
-from rotorrandom.simulation._random import RandomArgument, as_seed_sequence
+from rotorrandom.randomness import RandomArgument, as_seed_sequence
 from rotorrandom.simulation.statistics import (
     StatisticsConfig,
     StreamingStatistics,

@@ -42,19 +42,15 @@ and declares pytest and pylint as its runtime requirements.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
 
 import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.simulation._random import RandomArgument, as_generator
+from rotorrandom.options import Factorization, check_option
+from rotorrandom.randomness import RandomArgument, as_generator
 
 __all__ = ["correlated_records", "gaussian_record", "synthesis_grid"]
-
-Factorization = Literal["cholesky", "eigen"]
-_FACTORIZATIONS: tuple[str, ...] = ("cholesky", "eigen")
-
 
 def synthesis_grid(duration: float, sample_rate: float) -> tuple[int, np.ndarray]:
     """Number of samples and the angular frequencies ``omega_l`` of the FFT grid.
@@ -153,10 +149,7 @@ def correlated_records(
     xarray.DataArray
         Dims ``(record, time, point)``.
     """
-    if factorization not in _FACTORIZATIONS:
-        raise InputError(
-            f"factorization = {factorization!r}: allowed are {', '.join(_FACTORIZATIONS)}"
-        )
+    check_option("factorization", factorization, Factorization)
     if not (isinstance(records, int | np.integer) and records >= 1):
         raise InputError(f"records = {records!r}: must be a positive int")
     n_samples, omega = synthesis_grid(duration, sample_rate)

@@ -1,4 +1,9 @@
-"""The one randomness argument ``rng`` (STYLE item 12), turned into numpy objects."""
+"""The one randomness argument ``rng`` (STYLE item 12), turned into numpy objects.
+
+Shared by every package that draws random numbers (Monte Carlo in
+:mod:`rotorrandom.simulation`, the virtual rig and the bootstrap in
+:mod:`rotorrandom.experiment`), so an ``rng`` means the same everywhere.
+"""
 
 from __future__ import annotations
 

@@ -1,0 +1,226 @@
+"""The rig case: the virtual Section 5.2 test rig, table by table.
+
+A rig case file has the tables ``[rotor]``, ``[turbulence]``, ``[probes]``,
+``[noise]``, ``[instrumentation]`` and ``[record]`` (every key optional; the
+packaged ``rig`` case, ``rig_default.toml``, lists the defaults), and nothing
+else: an unknown or misspelt table is an error. Quantities with a physical
+limit use the one rule of the domain module that owns them (Lock number and
+advance ratio from :mod:`rotorrandom.flapping.equation`, lift slope, air density
+and rotor speed from :mod:`rotorrandom.blade.definition`, scale length from
+:mod:`rotorrandom.spectra.models`, turbulence intensity and probe separation
+from :mod:`rotorrandom.experiment.inflow`); bounds that only the rig has (a
+spinning rotor in air and in a flow, the record's sampling) are stated here.
+
+The numbers the synthesis and the analysis of rig records both need (tunnel
+speed, probe separation, blade flap inertia, strain per root moment) are the
+properties of :class:`RigCase`, computed here only.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Annotated, Any
+
+from pydantic import AfterValidator, Field
+
+from rotorrandom.blade.definition import AIR_DENSITY, LIFT_SLOPE, ROTOR_SPEED
+from rotorrandom.cases.base import CaseFile, CaseModel, load_case, validate
+from rotorrandom.experiment.inflow import PROBE_SEPARATION, TURBULENCE_INTENSITY, gust_spectrum
+from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER
+from rotorrandom.flapping.teeter import TeeterRotor
+from rotorrandom.spectra import FirstOrder
+from rotorrandom.spectra.models import SCALE_LENGTH
+
+__all__ = [
+    "InstrumentationSection",
+    "NoiseSection",
+    "ProbesSection",
+    "RecordSection",
+    "RigCase",
+    "RotorSection",
+    "TurbulenceSection",
+    "load_rig_case",
+]
+
+
+def _rig_needs(reason: str) -> AfterValidator:
+    """A rig-only requirement on top of a quantity's own rule: the value must be > 0."""
+
+    def positive(value: float) -> float:
+        if value <= 0:
+            raise ValueError(f"allowed is a number > 0 here: {reason}")
+        return value
+
+    return AfterValidator(positive)
+
+
+_Positive = Annotated[float, Field(gt=0)]
+_Rms = Annotated[float, Field(ge=0)]
+
+
+class RotorSection(CaseModel):
+    """The see-saw rotor (defaults: the report's 9 ft Ames rotor, Section 5.2)."""
+
+    radius: _Positive = Field(1.372, description="rotor radius R [m]")
+    rotor_speed: Annotated[  # type: ignore[valid-type]
+        ROTOR_SPEED.annotated(), _rig_needs("the rig's rotor spins")
+    ] = 40.0
+    lock_number: LOCK_NUMBER.annotated() = 6.0  # type: ignore[valid-type]
+    advance_ratio: Annotated[  # type: ignore[valid-type]
+        ADVANCE_RATIO.annotated(), _rig_needs("the rig needs a flow for the turbulence")
+    ] = 0.3
+    chord: _Positive = Field(0.10, description="blade chord [m]")
+    lift_slope: LIFT_SLOPE.annotated() = 5.7  # type: ignore[valid-type]
+    air_density: Annotated[  # type: ignore[valid-type]
+        AIR_DENSITY.annotated(), _rig_needs("the rig runs in air")
+    ] = 1.225
+    root_section_modulus: _Positive = Field(1.5e-6, description="Z at the gauge [m^3]")
+    youngs_modulus: _Positive = Field(7.0e10, description="E of the blade root [Pa]")
+
+
+class TurbulenceSection(CaseModel):
+    """Turbulence in the wake of the generator propeller."""
+
+    intensity: TURBULENCE_INTENSITY.annotated() = 0.1  # type: ignore[valid-type]
+    scale_length: SCALE_LENGTH.annotated() = 4.0  # type: ignore[valid-type]
+
+
+class ProbesSection(CaseModel):
+    """The two crossed hot-wire probes, upstream in the rotor plane."""
+
+    separation: PROBE_SEPARATION.annotated(  # type: ignore[valid-type]
+        optional=True, description="[m]; default 0.7 rotor diameters (report Section 5.2)"
+    ) = None
+
+
+class NoiseSection(CaseModel):
+    """Rms of white, Gaussian sensor noise on each channel."""
+
+    flapping: _Rms = Field(2e-4, description="[rad]")
+    strain: _Rms = Field(1e-6, description="[strain]")
+    hotwire: _Rms = Field(0.02, description="[m/s]")
+    pulse: _Rms = Field(0.02, description="[V]")
+    airload: _Rms = Field(1e-3, description="[rad] angle of attack from pressure pick-ups")
+
+
+class InstrumentationSection(CaseModel):
+    """Optional channels beyond the Section 5.2 minimum instrumentation."""
+
+    airload_pickups: bool = Field(
+        False, description="Section 5.1: angle of attack at 0.7 R of each blade (pressure pick-ups)"
+    )
+
+
+class RecordSection(CaseModel):
+    """Length and sampling of the records."""
+
+    revolutions: int = Field(500, ge=8, description="report Section 5.1: about 500")
+    samples_per_rev: int = Field(64, ge=16, le=4096)
+    seed: int = Field(0, ge=0)
+    harmonics: int = Field(8, ge=2, le=64, description="harmonic truncation of the response")
+    start_azimuth: float = Field(3.0, ge=0, lt=2 * math.pi, description="[rad]")
+
+
+class RigCase(CaseFile):
+    """A rig run: [rotor], [turbulence], [probes], [noise], [instrumentation], [record].
+
+    Parameters
+    ----------
+    rotor, turbulence, probes, noise, instrumentation, record : CaseModel
+        The TOML tables (every key optional; defaults in ``rig_default.toml``).
+    """
+
+    rotor: RotorSection = RotorSection()
+    turbulence: TurbulenceSection = TurbulenceSection()
+    probes: ProbesSection = ProbesSection()
+    noise: NoiseSection = NoiseSection()
+    instrumentation: InstrumentationSection = InstrumentationSection()
+    record: RecordSection = RecordSection()
+
+    @property
+    def mean_speed(self) -> float:
+        """Tunnel (flight) speed U = mu Omega R [m/s]."""
+        return self.rotor.advance_ratio * self.rotor.rotor_speed * self.rotor.radius
+
+    @property
+    def probe_separation(self) -> float:
+        """Probe separation [m] (0.7 rotor diameters unless given)."""
+        sep = self.probes.separation
+        return 1.4 * self.rotor.radius if sep is None else sep
+
+    @property
+    def flap_inertia(self) -> float:
+        """I_b = rho a c R^4 / gamma [kg m^2] (definition of the Lock number)."""
+        r = self.rotor
+        return r.air_density * r.lift_slope * r.chord * r.radius**4 / r.lock_number
+
+    @property
+    def strain_per_moment(self) -> float:
+        """Root strain per root moment in units of I_b Omega^2: ``I_b Omega^2 / (E Z)``."""
+        r = self.rotor
+        return self.flap_inertia * r.rotor_speed**2 / (r.youngs_modulus * r.root_section_modulus)
+
+    def teeter_rotor(self) -> TeeterRotor:
+        """The rotor model, eqs. T-1/T-2, of this rig.
+
+        Returns
+        -------
+        rotorrandom.flapping.TeeterRotor
+        """
+        return TeeterRotor(self.rotor.lock_number, self.rotor.advance_ratio)
+
+    def gust_spectrum(self) -> FirstOrder:
+        """The vertical gust at a point: first order, bandwidth U/L, sigma = intensity U.
+
+        Returns
+        -------
+        rotorrandom.spectra.FirstOrder
+            Two-sided in rad/s (:func:`rotorrandom.experiment.inflow.gust_spectrum`).
+        """
+        t = self.turbulence
+        return gust_spectrum(t.intensity, t.scale_length, self.mean_speed)
+
+    def build(self) -> tuple[TeeterRotor, FirstOrder]:
+        """The domain objects of this rig: :meth:`teeter_rotor` and :meth:`gust_spectrum`.
+
+        Returns
+        -------
+        rotor : rotorrandom.flapping.TeeterRotor
+        gust : rotorrandom.spectra.FirstOrder
+        """
+        return self.teeter_rotor(), self.gust_spectrum()
+
+    def with_record(self, **keys: Any) -> RigCase:
+        """This case with keys of ``[record]`` replaced (None: keep), validated again.
+
+        Parameters
+        ----------
+        **keys
+            ``revolutions=``, ``seed=`` ... (e.g. command-line overrides).
+
+        Returns
+        -------
+        RigCase
+        """
+        given = {k: v for k, v in keys.items() if v is not None}
+        if not given:
+            return self
+        data = self.model_dump()
+        data["record"].update(given)
+        return validate(RigCase, data, source="rig case with overrides")
+
+
+def load_rig_case(path: str | os.PathLike[str] | None = None) -> RigCase:
+    """Read and validate a rig case (TOML); the packaged ``rig`` case when ``path`` is None.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The TOML file, or a packaged case name.
+
+    Returns
+    -------
+    RigCase
+    """
+    return load_case("rig" if path is None else path, RigCase)

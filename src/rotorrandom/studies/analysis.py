@@ -1,0 +1,163 @@
+"""The ``analyze`` study: a see-saw rotor record analysed, its airload inferred, models judged.
+
+The pipeline of ``rotorrandom analyze``, as one library function:
+
+1. the rig calibration (strain per root moment, probe separation, tunnel speed)
+   from the case where the record's attrs do not give it
+   (:class:`~rotorrandom.cases.rig.RigCase` computes it);
+2. the record analysis, :func:`~rotorrandom.experiment.analysis.analyze_records`;
+3. the teeter and root-moment spectra in the band ``2 resolution <= omega <=
+   omega_max``, and for each model method the airload spectrum inferred from them
+   (:func:`~rotorrandom.experiment.identification.infer_airload_spectrum`) with the
+   goodness of its fit;
+4. with airload pick-ups in the record (Section 5.1), the responses predicted
+   from the measured airload spectra by each method and their goodness of fit
+   (:func:`~rotorrandom.experiment.prediction.predict_response`,
+   :func:`~rotorrandom.experiment.prediction.goodness_of_fit`).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from rotorrandom.cases.rig import RigCase, load_rig_case
+from rotorrandom.experiment.analysis import analyze_records
+from rotorrandom.experiment.identification import infer_airload_spectrum
+from rotorrandom.experiment.prediction import goodness_of_fit, predict_response
+from rotorrandom.flapping import TeeterRotor
+from rotorrandom.options import Repair, TeeterMethod, check_option, choices
+
+__all__ = ["AnalysisStudy", "analysis_study"]
+
+#: Record attributes the case supplies where the record does not.
+CALIBRATION = ("strain_per_moment", "probe_separation", "mean_speed")
+#: The response spectra of the teeter rotor the inference fits.
+OUTPUTS = ("teeter", "root_moment")
+#: The measured airload spectra (Section 5.1) the prediction starts from.
+AIRLOAD_INPUTS = ("alpha_antisymmetric", "alpha_symmetric")
+
+
+@dataclass(frozen=True)
+class AnalysisStudy:
+    """What :func:`analysis_study` returns.
+
+    Parameters
+    ----------
+    analysis : xarray.Dataset
+        :func:`~rotorrandom.experiment.analysis.analyze_records` of the record.
+    airloads : dict of str to xarray.Dataset
+        Method -> inferred airload spectra
+        (:func:`~rotorrandom.experiment.identification.infer_airload_spectrum`).
+    fit : xarray.Dataset
+        ``chi2_per_dof`` and ``log_spectral_distance_db`` over ``(stage, method,
+        output)``; stage ``"inference"`` (fitted against measured response spectra)
+        and, with airload pick-ups, ``"prediction"`` (predicted from the measured
+        airload spectra); attrs ``lock_number``, ``advance_ratio``.
+    """
+
+    analysis: xr.Dataset
+    airloads: dict[str, xr.Dataset]
+    fit: xr.Dataset
+
+
+def _goodness(predicted, measured, dof: float, variance=None) -> tuple[float, float]:
+    g = goodness_of_fit(predicted, measured, dof, variance)
+    return g["chi2_per_dof"], g["log_spectral_distance_db"]
+
+
+def analysis_study(
+    record: xr.Dataset,
+    case: RigCase | str | os.PathLike[str] | None = None,
+    *,
+    samples_per_rev: int = 64,
+    resolution: float = 0.0625,
+    random_error: float = 0.2,
+    repair: Repair = "none",
+    methods: Sequence[TeeterMethod] = choices(TeeterMethod),
+    omega_max: float = 4.0,
+    nodes: int = 17,
+    seed: int = 0,
+    bootstrap: int = 200,
+    channels: Mapping[str, str] | None = None,
+) -> AnalysisStudy:
+    """Analyse a see-saw rotor record, infer its airload spectrum, judge the model methods.
+
+    Parameters
+    ----------
+    record : xarray.Dataset
+        A record (:mod:`rotorrandom.experiment.records`), e.g. from
+        :func:`~rotorrandom.experiment.formats.read_records`.
+    case : RigCase, path-like or str, optional
+        Rig case giving the rotor (Lock number, advance ratio) and calibration where
+        the record's attrs do not (default: the packaged ``rig`` case).
+    samples_per_rev, resolution, random_error, repair
+        As for :func:`~rotorrandom.experiment.analysis.analyze_records` (resolution
+        [per rev]).
+    methods : sequence of {"harmonic", "constant", "averaged"}
+        Teeter-rotor model methods of the inference and the prediction.
+    omega_max : float
+        Upper end of the fitted band and of the hat-function nodes [per rev].
+    nodes : int
+        Hat-function nodes of the inferred spectrum on ``[0, omega_max]``.
+    seed : int
+        Bootstrap randomness.
+    bootstrap : int
+        Parametric bootstrap draws for the 95 % bounds.
+    channels : mapping, optional
+        Standard channel name -> name in this record.
+
+    Returns
+    -------
+    AnalysisStudy
+    """
+    methods = [check_option("method", m, TeeterMethod) for m in methods]
+    rig = case if isinstance(case, RigCase) else load_rig_case(case)
+    record = record.assign_attrs(
+        {key: getattr(rig, key) for key in CALIBRATION if key not in record.attrs}
+    )
+    analysis = analyze_records(record, samples_per_rev=samples_per_rev, resolution=resolution,
+                               random_error=random_error, repair=repair, channels=channels)
+    lock = float(record.attrs.get("lock_number", rig.rotor.lock_number))
+    mu = float(record.attrs.get("advance_ratio", rig.rotor.advance_ratio))
+    rotor = TeeterRotor(lock, mu)
+    omega = analysis["omega"].values
+    band = omega[(omega >= 2 * resolution) & (omega <= omega_max)]
+    outputs = [v for v in OUTPUTS if v in analysis.data_vars]
+    measured = analysis[outputs].sel(omega=band)
+    grid = np.linspace(0.0, omega_max, nodes)
+    stages = ["inference"]
+    if set(AIRLOAD_INPUTS) <= set(analysis.data_vars):
+        stages.append("prediction")
+    shape = (len(stages), len(methods), len(outputs))
+    chi2, lsd = np.full(shape, np.nan), np.full(shape, np.nan)
+    airloads = {}
+    for j, method in enumerate(methods):
+        res = infer_airload_spectrum(measured, rotor, grid, method, rng=seed, bootstrap=bootstrap)
+        airloads[method] = res
+        for k, name in enumerate(outputs):
+            dof = float(measured[name].attrs["dof"])
+            chi2[0, j, k], lsd[0, j, k] = _goodness(
+                res["fitted"].sel(output=name).values, res["measured"].sel(output=name).values, dof
+            )
+        if "prediction" in stages:
+            pred = predict_response(rotor, analysis[list(AIRLOAD_INPUTS)], band, method)
+            for k, name in enumerate(outputs):
+                chi2[1, j, k], lsd[1, j, k] = _goodness(
+                    pred[name].values, measured[name].values, float(measured[name].attrs["dof"]),
+                    pred[f"{name}_variance"].values,
+                )
+    dims = ("stage", "method", "output")
+    fit = xr.Dataset(
+        {
+            "chi2_per_dof": (dims, chi2, {"units": "1"}),
+            "log_spectral_distance_db": (dims, lsd, {"units": "dB"}),
+        },
+        coords={"stage": stages, "method": list(methods), "output": outputs},
+        attrs={"lock_number": lock, "advance_ratio": mu},
+    )
+    return AnalysisStudy(analysis=analysis, airloads=airloads, fit=fit)
