@@ -271,6 +271,7 @@ def test_record_length_check_against_plan():
 def test_rig_response_variance_over_azimuth_equals_periodic_lyapunov():
     """Cyclostationary check: variance against azimuth of the rig's periodic response vs
     the periodic Lyapunov covariance of T-1/T-2 with shaping filters for the inputs."""
+    from rotorrandom.periodic import covariance
     from rotorrandom.simulation import gaussian_record
 
     revs, per_rev = 600, 32
@@ -283,7 +284,7 @@ def test_rig_response_variance_over_azimuth_equals_periodic_lyapunov():
     y = _teeter_response(rotor, u, revs, 0.0, 8).reshape(revs, per_rev, 2)
     sampled = y.var(axis=0, ddof=1)
     system = rotor.to_periodic_system().series([s.shaping_filter() for s in inputs])
-    exact = system.covariance(azimuth=2 * np.pi * np.arange(per_rev) / per_rev)
+    exact = covariance(system, azimuth=2 * np.pi * np.arange(per_rev) / per_rev)
     exact = exact["output_variance"].values  # (azimuth, output)
     # the rig's synthesis drops the zero-frequency bin (zero-mean record): that removes
     # S(0) d_omega of the input variance, d_omega = 1/revs, negligible here.
