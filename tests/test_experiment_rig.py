@@ -431,6 +431,11 @@ def test_cli_bad_case_exits_1_without_output(tmp_path):
     assert res.exit_code == 1
     assert "record.revolutions = 2" in res.output
     assert not (tmp_path / "rig").exists()
+    missing = str(tmp_path / "nosuch.toml")
+    res = runner.invoke(main, ["rig", missing, "--out", str(tmp_path / "rig")])
+    assert res.exit_code == 1
+    assert "does not exist" in res.output
+    assert not (tmp_path / "rig").exists()
     good = _write(tmp_path, "[record]\nrevolutions = 16\nsamples_per_rev = 16\n")
     res = runner.invoke(main, ["rig", str(good), "--out", str(tmp_path / "ok"), "--no-figure",
                                "--format", "netcdf"])

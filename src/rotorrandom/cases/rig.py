@@ -181,8 +181,16 @@ class RigCase(CaseFile):
         t = self.turbulence
         return gust_spectrum(t.intensity, t.scale_length, self.mean_speed)
 
-    def build(self) -> tuple[TeeterRotor, FirstOrder]:
+    def build(
+        self, base: str | os.PathLike[str] | None = None
+    ) -> tuple[TeeterRotor, FirstOrder]:
         """The domain objects of this rig: :meth:`teeter_rotor` and :meth:`gust_spectrum`.
+
+        Parameters
+        ----------
+        base : path-like, optional
+            Folder of the case file, as for every case's ``build``; unused (a rig
+            case names no other file).
 
         Returns
         -------

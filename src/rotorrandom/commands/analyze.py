@@ -13,11 +13,9 @@ __all__ = ["command"]
 
 @click.command("analyze")
 @click.argument("records", type=click.Path(exists=True, dir_okay=False, path_type=Path))
-@click.option("--case", "case", type=click.Path(exists=True, dir_okay=False, path_type=Path),
-              default=None,
-              help="Rig TOML giving the rotor model (Lock number, advance ratio, strain "
-                   "calibration) where the record's attrs do not; default the packaged "
-                   "rig_default.toml.")
+@click.option("--case", "case", default="rig", show_default=True,
+              help="Rig TOML (or packaged case name) giving the rotor model (Lock number, "
+                   "advance ratio, strain calibration) where the record's attrs do not.")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
               default="out/analyze", show_default=True)
 @click.option("--samples-per-rev", type=click.IntRange(min=8), default=64, show_default=True)
@@ -42,7 +40,7 @@ __all__ = ["command"]
 @click.option("--channel", "channel_map", multiple=True, metavar="STANDARD=NAME",
               help="Map a standard channel (flapping, azimuth_pulse, root_strain_1, "
                    "root_strain_2, hotwire_1, hotwire_2) to this record's name; repeatable.")
-def command(records: Path, case: Path | None, out: Path, samples_per_rev: int,
+def command(records: Path, case: str, out: Path, samples_per_rev: int,
             resolution: float, random_error: float, repair: str, methods: tuple[str, ...],
             omega_max: float, nodes: int, seed: int, bootstrap: int,
             channel_map: tuple[str, ...]) -> None:

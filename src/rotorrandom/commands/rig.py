@@ -12,8 +12,7 @@ __all__ = ["command"]
 
 
 @click.command("rig")
-@click.argument("case", required=False, type=click.Path(exists=True, dir_okay=False,
-                                                        path_type=Path))
+@click.argument("case", required=False, default="rig")
 @click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
               default="out/rig", show_default=True, help="Folder for the record files.")
 @click.option("--format", "formats", multiple=True,
@@ -25,11 +24,12 @@ __all__ = ["command"]
 @click.option("--seed", type=int, default=None, help="Override [record] seed of the case.")
 @click.option("--figure/--no-figure", default=True, show_default=True,
               help="Also write records.png (first revolutions of each channel).")
-def command(case: Path | None, out: Path, formats: tuple[str, ...], revolutions: int | None,
+def command(case: str, out: Path, formats: tuple[str, ...], revolutions: int | None,
             seed: int | None, figure: bool) -> None:
     """Teeter angle, root strains, 1/rev pulse and hot-wire records of the virtual rig.
 
-    CASE is a rig TOML file (default: the packaged rig_default.toml).
+    CASE is a rig TOML file or a packaged case name (default: the packaged "rig",
+    rig_default.toml).
     """
     from rotorrandom.commands._common import echo_written, user_errors
     from rotorrandom.experiment.formats import SUFFIX, write_records
