@@ -29,6 +29,7 @@ from rotorrandom.cases.base import CaseFile, CaseModel, load_case, validate
 from rotorrandom.experiment.inflow import PROBE_SEPARATION, TURBULENCE_INTENSITY, gust_spectrum
 from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER
 from rotorrandom.flapping.teeter import TeeterRotor
+from rotorrandom.quantities import Quantity
 from rotorrandom.spectra import FirstOrder
 from rotorrandom.spectra.models import SCALE_LENGTH
 
@@ -44,39 +45,43 @@ __all__ = [
 ]
 
 
-def _rig_needs(reason: str) -> AfterValidator:
-    """A rig-only requirement on top of a quantity's own rule: the value must be > 0."""
+def _rig_needs(quantity: Quantity, reason: str) -> Any:
+    """The schema type of ``quantity`` with the rig's own requirement: the value is > 0.
+
+    The quantity's rule (its physical range) runs first; then, because the rig
+    needs it (``reason``), zero is refused too.
+    """
 
     def positive(value: float) -> float:
         if value <= 0:
             raise ValueError(f"allowed is a number > 0 here: {reason}")
         return value
 
-    return AfterValidator(positive)
+    top = quantity.maximum
+    upper = "" if top is None else f", {'<' if quantity.maximum_open else '<='} {top:g}"
+    extra = {"unit": quantity.unit, "bounds": f"> 0{upper} ({reason})"}
+    return Annotated[quantity.annotated(), AfterValidator(positive), Field(json_schema_extra=extra)]
 
 
-_Positive = Annotated[float, Field(gt=0)]
-_Rms = Annotated[float, Field(ge=0)]
+def _rig_field(default: Any, unit: str, description: str, **bounds: float) -> Any:
+    """A key only the rig schema has: its bounds, UDUNITS unit and description."""
+    return Field(default, description=description, json_schema_extra={"unit": unit}, **bounds)
 
 
 class RotorSection(CaseModel):
     """The see-saw rotor (defaults: the report's 9 ft Ames rotor, Section 5.2)."""
 
-    radius: _Positive = Field(1.372, description="rotor radius R [m]")
-    rotor_speed: Annotated[  # type: ignore[valid-type]
-        ROTOR_SPEED.annotated(), _rig_needs("the rig's rotor spins")
-    ] = 40.0
+    radius: float = _rig_field(1.372, "m", "rotor radius R", gt=0)
+    rotor_speed: _rig_needs(ROTOR_SPEED, "the rig's rotor spins") = 40.0  # type: ignore[valid-type]
     lock_number: LOCK_NUMBER.annotated() = 6.0  # type: ignore[valid-type]
-    advance_ratio: Annotated[  # type: ignore[valid-type]
-        ADVANCE_RATIO.annotated(), _rig_needs("the rig needs a flow for the turbulence")
-    ] = 0.3
-    chord: _Positive = Field(0.10, description="blade chord [m]")
+    advance_ratio: _rig_needs(  # type: ignore[valid-type]
+        ADVANCE_RATIO, "the rig needs a flow for the turbulence"
+    ) = 0.3
+    chord: float = _rig_field(0.10, "m", "blade chord", gt=0)
     lift_slope: LIFT_SLOPE.annotated() = 5.7  # type: ignore[valid-type]
-    air_density: Annotated[  # type: ignore[valid-type]
-        AIR_DENSITY.annotated(), _rig_needs("the rig runs in air")
-    ] = 1.225
-    root_section_modulus: _Positive = Field(1.5e-6, description="Z at the gauge [m^3]")
-    youngs_modulus: _Positive = Field(7.0e10, description="E of the blade root [Pa]")
+    air_density: _rig_needs(AIR_DENSITY, "the rig runs in air") = 1.225  # type: ignore[valid-type]
+    root_section_modulus: float = _rig_field(1.5e-6, "m3", "Z at the root strain gauge", gt=0)
+    youngs_modulus: float = _rig_field(7.0e10, "Pa", "E of the blade root", gt=0)
 
 
 class TurbulenceSection(CaseModel):
@@ -90,18 +95,19 @@ class ProbesSection(CaseModel):
     """The two crossed hot-wire probes, upstream in the rotor plane."""
 
     separation: PROBE_SEPARATION.annotated(  # type: ignore[valid-type]
-        optional=True, description="[m]; default 0.7 rotor diameters (report Section 5.2)"
+        optional=True,
+        description="distance between the probes; default 0.7 rotor diameters (Section 5.2)",
     ) = None
 
 
 class NoiseSection(CaseModel):
     """Rms of white, Gaussian sensor noise on each channel."""
 
-    flapping: _Rms = Field(2e-4, description="[rad]")
-    strain: _Rms = Field(1e-6, description="[strain]")
-    hotwire: _Rms = Field(0.02, description="[m/s]")
-    pulse: _Rms = Field(0.02, description="[V]")
-    airload: _Rms = Field(1e-3, description="[rad] angle of attack from pressure pick-ups")
+    flapping: float = _rig_field(2e-4, "rad", "teeter angle pick-up", ge=0)
+    strain: float = _rig_field(1e-6, "1", "root strain gauges", ge=0)
+    hotwire: float = _rig_field(0.02, "m s-1", "hot-wire probes", ge=0)
+    pulse: float = _rig_field(0.02, "V", "azimuth pulse", ge=0)
+    airload: float = _rig_field(1e-3, "rad", "angle of attack from pressure pick-ups", ge=0)
 
 
 class InstrumentationSection(CaseModel):
@@ -115,11 +121,13 @@ class InstrumentationSection(CaseModel):
 class RecordSection(CaseModel):
     """Length and sampling of the records."""
 
-    revolutions: int = Field(500, ge=8, description="report Section 5.1: about 500")
-    samples_per_rev: int = Field(64, ge=16, le=4096)
-    seed: int = Field(0, ge=0)
-    harmonics: int = Field(8, ge=2, le=64, description="harmonic truncation of the response")
-    start_azimuth: float = Field(3.0, ge=0, lt=2 * math.pi, description="[rad]")
+    revolutions: int = _rig_field(500, "1", "record length; report Section 5.1: about 500", ge=8)
+    samples_per_rev: int = _rig_field(64, "1", "samples per revolution", ge=16, le=4096)
+    seed: int = _rig_field(0, "1", "seed of the turbulence and the sensor noise", ge=0)
+    harmonics: int = _rig_field(8, "1", "harmonic truncation of the response", ge=2, le=64)
+    start_azimuth: float = _rig_field(
+        3.0, "rad", "azimuth of blade 1 at the first sample", ge=0, lt=2 * math.pi
+    )
 
 
 class RigCase(CaseFile):
