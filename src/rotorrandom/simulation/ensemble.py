@@ -46,7 +46,7 @@ from rotorrandom.errors import InputError
 from rotorrandom.periodic import as_periodic_system, discretize
 from rotorrandom.periodic.floquet import require_stable_multipliers
 from rotorrandom.periodic.propagation import prefix_sequence
-from rotorrandom.simulation._random import RandomArgument, as_seed_sequence
+from rotorrandom.randomness import RandomArgument, as_seed_sequence
 from rotorrandom.simulation.statistics import (
     StatisticsConfig,
     StreamingStatistics,
