@@ -20,16 +20,17 @@ Spectra are two-sided in angular frequency (``variance = integral S d omega``).
 
 from __future__ import annotations
 
-from typing import Any, Literal, get_args
+from typing import Any
 
 import numpy as np
 from scipy.special import gamma as gamma_function
 from scipy.special import kv
 
 from rotorrandom.errors import InputError
+from rotorrandom.options import Correlation, FrequencyUnit, check_option
+from rotorrandom.spectra.models import AIRSPEED, SCALE_LENGTH
 
 __all__ = [
-    "Correlation",
     "GustLoads",
     "TabulatedLoads",
     "check_cross_spectral_matrix",
@@ -38,17 +39,10 @@ __all__ = [
     "von_karman_transverse_correlation",
 ]
 
-Correlation = Literal["full", "exponential", "von-karman"]
-
 #: von Karman's length ratio a / L = Gamma(1/3) / (sqrt(pi) Gamma(5/6)) = 1.33898 ("1.339"
 #: in Hoblit, *Gust Loads on Aircraft*, AIAA 1988, ch. 2; von Karman 1948), which makes L
 #: the longitudinal integral scale exactly.
 VON_KARMAN_A = float(gamma_function(1 / 3) / (np.sqrt(np.pi) * gamma_function(5 / 6)))
-
-
-def _check_choice(name: str, value: Any, allowed: tuple[str, ...]) -> None:
-    if value not in allowed:
-        raise InputError(f"{name} = {value!r} is not allowed; choose one of {', '.join(allowed)}")
 
 
 def check_cross_spectral_matrix(
@@ -281,20 +275,21 @@ class GustLoads:
         *,
         convection_speed: float | None = None,
     ) -> None:
-        _check_choice("correlation", correlation, get_args(Correlation))
-        if correlation != "full" and (scale_length is None or not scale_length > 0):
-            raise InputError(
-                f"scale_length = {scale_length!r}: correlation={correlation!r} needs a "
-                "positive scale length [m]"
-            )
+        check_option("correlation", correlation, Correlation)
+        if correlation != "full":
+            if scale_length is None:
+                raise InputError(
+                    f"scale_length = None: correlation = {correlation!r} needs a spanwise "
+                    f"scale length, {SCALE_LENGTH.allowed}"
+                )
+            scale_length = SCALE_LENGTH.check(scale_length)
         if convection_speed is not None:
             if correlation != "von-karman":
                 raise InputError(
                     f"convection_speed = {convection_speed!r} is only used with "
-                    f"correlation='von-karman', not {correlation!r}"
+                    f"correlation = 'von-karman', not {correlation!r}"
                 )
-            if not convection_speed > 0:
-                raise InputError(f"convection_speed = {convection_speed!r}: must be > 0 m/s")
+            convection_speed = AIRSPEED.check(convection_speed, name="convection_speed")
         if not callable(gust_spectrum):
             raise InputError(
                 f"gust_spectrum = {gust_spectrum!r}: must be a spectrum (callable of omega)"
@@ -453,7 +448,9 @@ class TabulatedLoads:
         ``"rad/s"`` or ``"per rev"``.
     """
 
-    def __init__(self, omega: np.ndarray, matrix: np.ndarray, frequency_unit: str = "rad/s"):
+    def __init__(
+        self, omega: np.ndarray, matrix: np.ndarray, frequency_unit: FrequencyUnit = "rad/s"
+    ) -> None:
         omega = np.asarray(omega, dtype=float)
         matrix = np.asarray(matrix, dtype=complex)
         if omega.ndim != 1 or omega.size < 2 or np.any(np.diff(omega) <= 0) or omega[0] < 0:
@@ -464,7 +461,7 @@ class TabulatedLoads:
             raise InputError(
                 f"matrix shape {matrix.shape}: must be (len(omega)={omega.size}, m, m)"
             )
-        _check_choice("frequency_unit", frequency_unit, ("rad/s", "per rev"))
+        check_option("frequency_unit", frequency_unit, FrequencyUnit)
         check_cross_spectral_matrix(matrix, omega, name="tabulated force cross-spectral matrix")
         self.omega = omega
         self.matrix = matrix

@@ -7,14 +7,13 @@
 3.5160
 """
 
-from rotorrandom.blade.definition import Blade, BladeCase
+from rotorrandom.blade.definition import Blade
 from rotorrandom.blade.elements import ElementModel
 from rotorrandom.blade.forward_flight import forward_flight_rms, forward_flight_system
 from rotorrandom.blade.modes import fan_diagram, mode_table
 
 __all__ = [
     "Blade",
-    "BladeCase",
     "ElementModel",
     "fan_diagram",
     "forward_flight_rms",

@@ -20,26 +20,32 @@ import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Literal, get_args
+from typing import Any
 
 import numpy as np
-from pydantic import Field, field_validator
 
-from rotorrandom.cases import CaseModel, read_toml, validate
+from rotorrandom.blade.elements import ElementModel, element_edges
 from rotorrandom.errors import CaseError, InputError
+from rotorrandom.options import RootCondition, TensionMoment, Units, check_option
 from rotorrandom.quantities import Quantity
 
-if TYPE_CHECKING:
-    from rotorrandom.blade.elements import ElementModel
-
-__all__ = ["Blade", "BladeCase", "RootCondition", "Units"]
-
-RootCondition = Literal["cantilever", "hinged"]
-"""Root condition: clamped (hingeless) blade or flap hinge."""
-Units = Literal["SI", "nondimensional"]
-"""Unit system of a blade's numbers."""
-TensionMoment = Literal["lumped", "report"]
-"""Tension moment of eq. 4.1.6: centrifugal force at the mass point, or T_n as printed."""
+__all__ = [
+    "AIR_DENSITY",
+    "BLADE_LENGTH",
+    "CHORD",
+    "DEFAULT_AIR_DENSITY",
+    "DEFAULT_ELEMENTS",
+    "DEFAULT_LIFT_SLOPE",
+    "ELEMENTS",
+    "FLAP_STIFFNESS",
+    "LIFT_SLOPE",
+    "MASS_PER_LENGTH",
+    "ROTOR_SPEED",
+    "SECTION_MODULUS",
+    "STATION",
+    "Blade",
+    "read_csv_table",
+]
 
 #: Number of rigid elements of the Section 4.1 model (at least 2; above 1000 the
 #: 2m-state systems no longer fit the exact solvers' dense algebra).
@@ -54,19 +60,41 @@ AIR_DENSITY = Quantity("air_density", "kg m-3", minimum=0.0, description="air de
 LIFT_SLOPE = Quantity(
     "lift_slope", "rad-1", minimum=0.0, minimum_open=True, description="lift-curve slope a"
 )
+#: Radius of a station from the rotation axis (the first station is the hub radius).
+STATION = Quantity("station", "m", minimum=0.0, description="radius from the rotation axis")
+#: Root-to-tip length of the flexible blade.
+BLADE_LENGTH = Quantity(
+    "length", "m", minimum=0.0, minimum_open=True, description="root-to-tip length"
+)
+#: Flap bending stiffness EI at a station.
+FLAP_STIFFNESS = Quantity(
+    "flap_stiffness", "N m2", minimum=0.0, minimum_open=True, description="flap stiffness EI"
+)
+#: Mass per length at a station.
+MASS_PER_LENGTH = Quantity(
+    "mass_per_length", "kg m-1", minimum=0.0, minimum_open=True, description="mass per length"
+)
+#: Blade chord at a station (for the aerodynamic damping and gust forces, eq. 4.1.1).
+CHORD = Quantity("chord", "m", minimum=0.0, minimum_open=True, description="blade chord c")
+#: Flap-bending section modulus Z = I / y_max at a station (stress sigma = M / Z, eq. 4.4.20).
+SECTION_MODULUS = Quantity(
+    "section_modulus", "m3", minimum=0.0, minimum_open=True, description="section modulus Z"
+)
 
-_DATA = Path(__file__).resolve().parent.parent / "data"
+#: Default number of rigid elements of a blade (and of the ``[blade]`` table).
+DEFAULT_ELEMENTS = 20
+#: Default lift-curve slope [1/rad], the report's (Appendix C).
+DEFAULT_LIFT_SLOPE = 5.7
+#: Default air density [kg/m^3], sea level ISA.
+DEFAULT_AIR_DENSITY = 1.225
 
-
-def check_option(name: str, value: Any, literal: Any) -> Any:
-    """Return ``value`` if it is one of the strings of ``literal``, else raise InputError.
-
-    The one place where the blade module validates its ``Literal`` string options.
-    """
-    allowed = get_args(literal)
-    if value not in allowed:
-        raise InputError(f"{name}={value!r} is not allowed; use one of {', '.join(allowed)}")
-    return value
+#: The station columns and their quantities (``station`` is the radius column).
+COLUMNS: dict[str, Quantity] = {
+    "flap_stiffness": FLAP_STIFFNESS,
+    "mass_per_length": MASS_PER_LENGTH,
+    "chord": CHORD,
+    "section_modulus": SECTION_MODULUS,
+}
 
 
 def _column(name: str, values: Any, n: int | None = None) -> np.ndarray:
@@ -86,14 +114,10 @@ def _column(name: str, values: Any, n: int | None = None) -> np.ndarray:
     return arr
 
 
-def _positive(name: str, arr: np.ndarray) -> None:
-    bad = np.flatnonzero(arr <= 0)
-    if bad.size:
-        i = int(bad[0])
-        raise InputError(
-            f"{name}[{i}] = {float(arr[i])!r} is not allowed; {name} must be positive at "
-            "every station"
-        )
+def _check_stations(quantity: Quantity, name: str, arr: np.ndarray) -> None:
+    """Every value of a station column within the quantity's limits (its one rule)."""
+    for i, value in enumerate(arr):
+        quantity.check(float(value), name=f"{name}[{i}]")
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,7 +142,7 @@ class Blade:
         Blade chord at the stations [m]; needed for the aerodynamic damping
         (eq. 4.1.1). ``None``: no aerodynamics.
     lift_slope : float
-        Lift-curve slope a [1/rad]; 5.7 as in the report (Appendix C).
+        Lift-curve slope a [1/rad]; the report's 5.7 (Appendix C) by default.
     air_density : float
         rho [kg/m^3].
     section_modulus : array_like, shape (n,), optional
@@ -129,7 +153,7 @@ class Blade:
     name : str
         A label for figures and files.
     elements : int
-        Default number of rigid elements for :meth:`discretize` (>= 2).
+        Default number of rigid elements for :meth:`discretize` (:data:`ELEMENTS`).
     """
 
     stations: np.ndarray
@@ -138,12 +162,12 @@ class Blade:
     rotor_speed: float
     root: RootCondition = "cantilever"
     chord: np.ndarray | None = None
-    lift_slope: float = 5.7
-    air_density: float = 1.225
+    lift_slope: float = DEFAULT_LIFT_SLOPE
+    air_density: float = DEFAULT_AIR_DENSITY
     section_modulus: np.ndarray | None = None
     units: Units = "SI"
     name: str = "blade"
-    elements: int = 20
+    elements: int = DEFAULT_ELEMENTS
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -158,43 +182,25 @@ class Blade:
                 f"stations must be strictly increasing; stations[{i}] = {float(stations[i])!r} "
                 f"and stations[{i + 1}] = {float(stations[i + 1])!r}"
             )
-        if stations[0] < 0:
-            raise InputError(f"stations[0] (hub radius) = {float(stations[0])!r} must be >= 0")
+        STATION.check(float(stations[0]), name="stations[0]")  # the hub radius
         set_(self, "stations", stations)
-        for name in ("flap_stiffness", "mass_per_length"):
-            arr = _column(name, getattr(self, name), n)
-            _positive(name, arr)
-            set_(self, name, arr)
-        for name in ("chord", "section_modulus"):
+        for name, quantity in COLUMNS.items():
             value = getattr(self, name)
-            if value is not None:
-                arr = _column(name, value, n)
-                _positive(name, arr)
-                set_(self, name, arr)
-        if isinstance(self.elements, bool) or not isinstance(self.elements, int | np.integer) \
-                or self.elements < 2:
-            raise InputError(f"elements={self.elements!r} is not allowed; use an integer >= 2")
+            if value is None and name in ("chord", "section_modulus"):
+                continue
+            arr = _column(name, value, n)
+            _check_stations(quantity, name, arr)
+            set_(self, name, arr)
+        set_(self, "elements", ELEMENTS.check(self.elements))
         check_option("root", self.root, RootCondition)
         check_option("units", self.units, Units)
-        for name in ("rotor_speed", "lift_slope", "air_density"):
-            value = getattr(self, name)
-            if not isinstance(value, int | float | np.floating | np.integer) or not np.isfinite(
-                value
-            ):
-                raise InputError(f"{name}={value!r} must be a finite number")
-            set_(self, name, float(value))
-        if self.rotor_speed < 0:
-            raise InputError(f"rotor_speed={self.rotor_speed!r} must be >= 0")
+        for quantity in (ROTOR_SPEED, LIFT_SLOPE, AIR_DENSITY):
+            set_(self, quantity.name, quantity.check(getattr(self, quantity.name)))
         if self.root == "hinged" and self.rotor_speed == 0:
             raise InputError(
-                "rotor_speed=0.0 is not allowed for root='hinged': a hinged blade has no "
-                "static flap stiffness without centrifugal force; give rotor_speed > 0 "
-                "or use root='cantilever'"
+                "rotor_speed = 0.0: allowed for root = 'hinged' is > 0; a hinged blade has no "
+                "static flap stiffness without centrifugal force (or use root = 'cantilever')"
             )
-        if self.lift_slope <= 0:
-            raise InputError(f"lift_slope={self.lift_slope!r} must be positive [1/rad]")
-        if self.air_density < 0:
-            raise InputError(f"air_density={self.air_density!r} must be >= 0")
 
     # ------------------------------------------------------------------ builders
     @classmethod
@@ -204,14 +210,7 @@ class Blade:
         mass_per_length: float,
         flap_stiffness: float,
         rotor_speed: float,
-        root: RootCondition = "cantilever",
-        hub_radius: float = 0.0,
-        chord: float | None = None,
-        lift_slope: float = 5.7,
-        air_density: float = 1.225,
-        section_modulus: float | None = None,
-        units: Units = "SI",
-        name: str = "uniform blade",
+        **options: Any,
     ) -> Blade:
         """A blade of constant properties from ``hub_radius`` to ``hub_radius + length``.
 
@@ -224,31 +223,22 @@ class Blade:
             m [kg/m] and EI [N m^2].
         rotor_speed : float
             Omega [rad/s].
-        root : {"cantilever", "hinged"}
-        hub_radius : float
-            Radius of the blade root from the rotation axis [m].
-        chord, section_modulus : float, optional
-        lift_slope, air_density : float
-        units : {"SI", "nondimensional"}
-        name : str
+        **options
+            The keywords of :meth:`tapered` (``root``, ``hub_radius``, ``chord``,
+            ``section_modulus`` as one number each, ``lift_slope``, ``air_density``,
+            ``units``, ``name``; the name defaults to ``"uniform blade"``).
 
         Returns
         -------
         Blade
         """
+        options.setdefault("name", "uniform blade")
         return cls.tapered(
             length,
             (mass_per_length, mass_per_length),
             (flap_stiffness, flap_stiffness),
             rotor_speed,
-            root=root,
-            hub_radius=hub_radius,
-            chord=chord,
-            lift_slope=lift_slope,
-            air_density=air_density,
-            section_modulus=section_modulus,
-            units=units,
-            name=name,
+            **options,
         )
 
     @classmethod
@@ -261,8 +251,8 @@ class Blade:
         root: RootCondition = "cantilever",
         hub_radius: float = 0.0,
         chord: float | tuple[float, float] | None = None,
-        lift_slope: float = 5.7,
-        air_density: float = 1.225,
+        lift_slope: float = DEFAULT_LIFT_SLOPE,
+        air_density: float = DEFAULT_AIR_DENSITY,
         section_modulus: float | tuple[float, float] | None = None,
         units: Units = "SI",
         name: str = "tapered blade",
@@ -290,8 +280,7 @@ class Blade:
         -------
         Blade
         """
-        if not (isinstance(length, int | float) and np.isfinite(length) and length > 0):
-            raise InputError(f"length={length!r} must be a positive number")
+        length = BLADE_LENGTH.check(length)
         stations = np.array([hub_radius, hub_radius + length], dtype=float)
 
         def pair(name: str, value: Any) -> np.ndarray | None:
@@ -325,10 +314,11 @@ class Blade:
         *,
         rotor_speed: float,
         root: RootCondition = "cantilever",
-        lift_slope: float = 5.7,
-        air_density: float = 1.225,
+        lift_slope: float = DEFAULT_LIFT_SLOPE,
+        air_density: float = DEFAULT_AIR_DENSITY,
         units: Units = "SI",
         name: str | None = None,
+        elements: int = DEFAULT_ELEMENTS,
     ) -> Blade:
         """A blade from a CSV file or a mapping of columns.
 
@@ -339,7 +329,7 @@ class Blade:
             ``flap_stiffness``, ``mass_per_length`` and optionally ``chord``,
             ``section_modulus`` (lines starting with ``#`` are comments); or a
             dict with those keys.
-        rotor_speed, root, lift_slope, air_density, units : see :class:`Blade`
+        rotor_speed, root, lift_slope, air_density, units, elements : see :class:`Blade`
         name : str, optional
             Defaults to the file name.
 
@@ -355,7 +345,7 @@ class Blade:
             source = str(table)
             name = name or Path(table).stem
         required = ("station", "flap_stiffness", "mass_per_length")
-        allowed = (*required, "chord", "section_modulus")
+        allowed = ("station", *COLUMNS)
         for key in columns:
             if key not in allowed:
                 raise CaseError(f"{source}: unknown column {key!r}; allowed: {', '.join(allowed)}")
@@ -377,39 +367,12 @@ class Blade:
                 air_density=air_density,
                 units=units,
                 name=name or "blade",
+                elements=elements,
             )
         except CaseError:
             raise
         except InputError as exc:
             raise CaseError(f"{source}: {exc}") from None
-
-    @classmethod
-    def from_case(cls, path: str | os.PathLike[str], section: str = "blade") -> Blade:
-        """A blade from the ``[blade]`` table of a TOML case file.
-
-        See :class:`BladeCase` for the keys; other top-level tables of the file are
-        left to the modules that own them. The station table is given inline
-        (``stations``, ``flap_stiffness``, ...) or as ``table = "file.csv"``
-        relative to the case file.
-
-        Parameters
-        ----------
-        path : path-like
-            The case file. ``"articulated"`` or ``"hingeless"`` name the packaged
-            default cases.
-        section : str
-            Name of the table holding the blade.
-
-        Returns
-        -------
-        Blade
-        """
-        path = packaged_case(path)
-        data = read_toml(path)
-        if section not in data:
-            raise CaseError(f"{path}: no [{section}] table (keys present: {', '.join(data)})")
-        case = validate(BladeCase, data[section], source=f"{path} [{section}]")
-        return case.to_blade(base=Path(path).parent)
 
     # --------------------------------------------------------------- properties
     @property
@@ -500,8 +463,8 @@ class Blade:
         Parameters
         ----------
         elements : int, optional
-            Number m of equal-length rigid elements, >= 2 (default: the case's
-            ``elements``, else 20).
+            Number m of equal-length rigid elements (:data:`ELEMENTS`; default: the
+            blade's ``elements``).
         edges : array_like, shape (m + 1,), optional
             Element boundaries instead (radii, from ``hub_radius`` to ``tip_radius``).
         tension_moment : {"lumped", "report"}
@@ -515,9 +478,10 @@ class Blade:
         -------
         ElementModel
         """
-        from rotorrandom.blade.elements import ElementModel, element_edges
-
-        return ElementModel(self, element_edges(self, elements, edges), tension_moment)
+        count = None if elements is None else ELEMENTS.check(elements)
+        if edges is not None:
+            ELEMENTS.check(np.size(edges) - 1, name="elements (len(edges) - 1)")
+        return ElementModel(self, element_edges(self, count, edges), tension_moment)
 
 
 def read_csv_table(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
@@ -541,91 +505,3 @@ def read_csv_table(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
                 raise CaseError(f"{path}: row {lineno}, column {h!r}: {cell!r} is not a number") \
                     from None
     return {h: np.asarray(v) for h, v in columns.items()}
-
-
-def packaged_case(path: str | os.PathLike[str]) -> Path:
-    """Resolve ``"articulated"`` / ``"hingeless"`` to the packaged case files."""
-    if str(path) in ("articulated", "hingeless"):
-        return _DATA / f"{path}.toml"
-    return Path(path)
-
-
-class BladeCase(CaseModel):
-    """The ``[blade]`` table of a case file (validated; unknown keys are errors).
-
-    Keys are the :class:`Blade` fields (``name``, ``units``, ``root``, ``rotor_speed``,
-    ``lift_slope``, ``air_density``, ``elements``) and the station table, given either
-    inline (``stations``, ``flap_stiffness``, ``mass_per_length`` and optional
-    ``chord``, ``section_modulus``, lists or one number for all stations) or as
-    ``table = "file.csv"`` (see :meth:`Blade.from_table`).
-    """
-
-    name: str = "blade"
-    units: Units = "SI"
-    root: RootCondition = "cantilever"
-    rotor_speed: float = Field(ge=0, description="Omega [rad/s]")
-    lift_slope: float = Field(default=5.7, gt=0)
-    air_density: float = Field(default=1.225, ge=0)
-    table: str | None = None
-    stations: list[float] | None = None
-    flap_stiffness: list[float] | float | None = None
-    mass_per_length: list[float] | float | None = None
-    chord: list[float] | float | None = None
-    section_modulus: list[float] | float | None = None
-    elements: int = Field(default=20, ge=2, description="default number of rigid elements")
-
-    @field_validator("stations")
-    @classmethod
-    def _increasing(cls, value: list[float] | None) -> list[float] | None:
-        if value is not None and (len(value) < 2 or np.any(np.diff(value) <= 0)):
-            raise ValueError("stations must hold at least 2 strictly increasing radii")
-        return value
-
-    def to_blade(self, base: Path | None = None) -> Blade:
-        """Build the :class:`Blade`.
-
-        Parameters
-        ----------
-        base : pathlib.Path, optional
-            Folder that a relative ``table`` path is taken from (the case file's).
-
-        Returns
-        -------
-        Blade
-        """
-        common: dict[str, Any] = {
-            "rotor_speed": self.rotor_speed,
-            "root": self.root,
-            "lift_slope": self.lift_slope,
-            "air_density": self.air_density,
-            "units": self.units,
-            "name": self.name,
-        }
-        inline = ("stations", "flap_stiffness", "mass_per_length")
-        if self.table is not None:
-            if any(getattr(self, k) is not None for k in inline):
-                raise CaseError(
-                    "blade: give either table = 'file.csv' or inline stations, not both"
-                )
-            table = Path(self.table)
-            if base is not None and not table.is_absolute():
-                table = base / table
-            blade = Blade.from_table(table, **common)
-        else:
-            missing = [k for k in inline if getattr(self, k) is None]
-            if missing:
-                raise CaseError(
-                    f"blade: missing required key(s) {', '.join(missing)} (or table = 'file.csv')"
-                )
-            try:
-                blade = Blade(
-                    stations=self.stations,
-                    flap_stiffness=self.flap_stiffness,
-                    mass_per_length=self.mass_per_length,
-                    chord=self.chord,  # a single number applies at every station
-                    section_modulus=self.section_modulus,
-                    **common,
-                )
-            except InputError as exc:
-                raise CaseError(f"blade: {exc}") from None
-        return dataclasses.replace(blade, elements=self.elements)

@@ -45,8 +45,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.linalg as sla
 
-from rotorrandom.blade.definition import TensionMoment, check_option
 from rotorrandom.errors import ConvergenceError, InputError
+from rotorrandom.options import TensionMoment, check_option
 
 if TYPE_CHECKING:
     from rotorrandom.blade.definition import Blade
@@ -61,25 +61,22 @@ def element_edges(blade: Blade, elements: int | None, edges: np.ndarray | None) 
     ----------
     blade : Blade
     elements : int or None
-        Number of equal elements (None: ``blade.elements``).
+        Number of equal elements, already checked (:meth:`Blade.discretize` checks it
+        against :data:`rotorrandom.blade.definition.ELEMENTS`); None: ``blade.elements``.
     edges : array_like or None
-        Explicit boundaries, from the hub radius to the tip radius.
+        Explicit boundaries, from the hub radius to the tip radius (their count
+        checked by :meth:`Blade.discretize` too).
 
     Returns
     -------
     ndarray, shape (m + 1,)
     """
     if edges is None:
-        if elements is None:
-            elements = blade.elements
-        if isinstance(elements, bool) or not isinstance(elements, int | np.integer):
-            raise InputError(f"elements={elements!r} must be an integer >= 2")
-        if elements < 2:
-            raise InputError(f"elements={elements!r} is not allowed; use at least 2 elements")
-        return np.linspace(blade.hub_radius, blade.tip_radius, int(elements) + 1)
+        count = blade.elements if elements is None else elements
+        return np.linspace(blade.hub_radius, blade.tip_radius, int(count) + 1)
     edges = np.asarray(edges, dtype=float)
-    if edges.ndim != 1 or edges.size < 3:
-        raise InputError(f"edges must be 1-D with at least 3 values (2 elements); got {edges!r}")
+    if edges.ndim != 1:
+        raise InputError(f"edges = {edges!r}: allowed is a 1-D array of radii")
     if elements is not None and elements != edges.size - 1:
         raise InputError(f"elements={elements!r} but edges defines {edges.size - 1} elements")
     if np.any(np.diff(edges) <= 0):

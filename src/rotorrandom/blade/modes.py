@@ -17,16 +17,18 @@ import xarray as xr
 from rotorrandom.blade.definition import Blade
 from rotorrandom.blade.elements import ElementModel, modes_from_factor
 from rotorrandom.errors import InputError
+from rotorrandom.quantities import Quantity
 
-__all__ = ["fan_diagram", "mode_table"]
+__all__ = ["MODES", "fan_diagram", "mode_table"]
+
+#: Number of modes kept or shown (at least 1; at most the model's m, which caps it).
+MODES = Quantity("modes", integer=True, minimum=1, description="number of modes")
 
 
 def _count(count: int | None, available: int) -> int:
     if count is None:
         return available
-    if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 1:
-        raise InputError(f"modes={count!r} must be a positive integer")
-    return int(min(count, available))
+    return min(MODES.check(count), available)
 
 
 def mode_table(model: ElementModel, modes: int | None = 6) -> xr.Dataset:

@@ -57,5 +57,8 @@ def blade_case_argument() -> Callable:
 
 
 def elements_option(help_text: str) -> Callable:
-    """The ``--elements`` option (rigid elements, at least 2; default from the case)."""
-    return click.option("--elements", type=click.IntRange(min=2), default=None, help=help_text)
+    """The ``--elements`` option (rigid elements; default from the case).
+
+    Its limits are checked by the study (``rotorrandom.blade.definition.ELEMENTS``).
+    """
+    return click.option("--elements", type=int, default=None, help=help_text)

@@ -17,7 +17,7 @@ __all__ = ["command"]
 @elements_option("Rigid elements [default: the case's [approximations] value, 10].")
 @click.option(
     "--max-modes",
-    type=click.IntRange(min=1),
+    type=int,
     default=None,
     help="Study truncation to N = 1..max-modes modes [default: the case's, 4].",
 )
@@ -29,28 +29,21 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
     error in RMS deflection and stress along the blade, against the exact admittance
     result (eq. 4.2.5). CASE: a TOML file, or "articulated" / "hingeless".
     """
-    import numpy as np
-
     from rotorrandom.commands._common import echo_written, user_errors
     from rotorrandom.plotting.bending import approximation_errors
-    from rotorrandom.response.approximations import approximation_study
-    from rotorrandom.response.case import read_bending_case
     from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.studies.approximations import approximations_study
 
     with user_errors():
-        blade, gust, _, settings, _ = read_bending_case(case)
-        m = elements or settings.elements
-        n_modes = min(max_modes or settings.max_modes, m - 1)
-        rho = blade.air_density * np.asarray(settings.air_density_factors, dtype=float)
-        study = approximation_study(blade, gust.loads, rho, m, n_modes)
+        study = approximations_study(case, elements, max_modes)
+    attrs = study.attrs
     second = "stress" if "max_stress_error" in study else "moment"
-    gammas = study["lock_number"].values
     click.echo(
-        f"{blade.name}: {m} elements, gust {gust.spectrum}, correlation "
-        f"{gust.correlation}; reference: admittance (exact)"
+        f"{attrs['blade']}: {attrs['elements']} elements, gust {attrs['gust_spectrum']}, "
+        f"correlation {attrs['correlation']}; reference: admittance (exact)"
     )
     header = f"{'approximation':<18}" + "".join(
-        f"{'gamma=' + format(g, '.3g'):>24}" for g in gammas
+        f"{'gamma=' + format(g, '.3g'):>24}" for g in study["lock_number"].values
     )
     tables = {
         "max": "max |relative error| of RMS deflection / RMS {} along the blade",

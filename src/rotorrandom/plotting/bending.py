@@ -20,7 +20,9 @@ def rms_along_blade(result: xr.Dataset, lyapunov: xr.Dataset | None = None) -> F
     Parameters
     ----------
     result : xarray.Dataset
-        From :func:`rotorrandom.bending_response`.
+        From :func:`rotorrandom.bending_response` or
+        :func:`rotorrandom.studies.bending.bending_study` (whose ``lyapunov_rms_*``
+        are drawn as markers).
     lyapunov : xarray.Dataset, optional
         From :func:`rotorrandom.bending_rms`, drawn as markers for comparison.
 
@@ -38,15 +40,14 @@ def rms_along_blade(result: xr.Dataset, lyapunov: xr.Dataset | None = None) -> F
         label=f"{result.attrs.get('method', '')} (quadrature)",
     )
     ax_s.plot(result["joint"], result[f"rms_{second}"], marker=".")
-    if lyapunov is not None:
+    prefix = "lyapunov_rms_" if lyapunov is None else "rms_"
+    exact = result if lyapunov is None else lyapunov
+    if f"{prefix}deflection" in exact:
         ax_y.plot(
-            lyapunov["station"],
-            lyapunov["rms_deflection"],
-            "o",
-            mfc="none",
+            exact["station"], exact[f"{prefix}deflection"], "o", mfc="none",
             label="Lyapunov (exact)",
         )
-        ax_s.plot(lyapunov["joint"], lyapunov[f"rms_{second}"], "o", mfc="none")
+        ax_s.plot(exact["joint"], exact[f"{prefix}{second}"], "o", mfc="none")
     ax_y.set_ylabel(f"RMS deflection [{result['rms_deflection'].attrs.get('units', '')}]")
     ax_s.set_ylabel(f"RMS {second} [{result[f'rms_{second}'].attrs.get('units', '')}]")
     ax_s.set_xlabel("radius [m]")
@@ -55,22 +56,27 @@ def rms_along_blade(result: xr.Dataset, lyapunov: xr.Dataset | None = None) -> F
     return fig
 
 
-def psd_at_stations(result: xr.Dataset, stations: list[float], rotor_speed: float) -> Figure:
+def psd_at_stations(
+    result: xr.Dataset, stations: list[float] | None = None, rotor_speed: float | None = None
+) -> Figure:
     """Two-sided PSDs of deflection and moment (or stress) at the nearest stations/joints.
 
     Parameters
     ----------
     result : xarray.Dataset
         With ``deflection_psd`` and ``*_psd`` over ``omega``.
-    stations : list of float
-        Radii [m].
-    rotor_speed : float
-        Omega [rad/s], for the per-rev frequency axis.
+    stations : list of float, optional
+        Radii [m] (default: the study's ``psd_station`` coordinate).
+    rotor_speed : float, optional
+        Omega [rad/s], for the per-rev frequency axis (default: the ``rotor_speed``
+        attribute).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
+    stations = result["psd_station"].values if stations is None else stations
+    rotor_speed = float(result.attrs["rotor_speed"]) if rotor_speed is None else rotor_speed
     fig = Figure(figsize=(8, 6.5), layout="constrained")
     ax_y, ax_s = fig.subplots(2, 1, sharex=True)
     second = _second(result)
@@ -95,8 +101,10 @@ def mode_contributions(result: xr.Dataset) -> Figure:
     Parameters
     ----------
     result : xarray.Dataset
-        From :func:`rotorrandom.bending_response` with a real-mode method (it has
-        ``mode_contribution_*``); the remainder to 1 is the cross-modal part.
+        From :func:`rotorrandom.studies.bending.bending_study` (``mode_share_*``), or
+        :func:`rotorrandom.bending_response` with a real-mode method (its
+        ``mode_contribution_*`` over its ``mean_square_*``); the remainder to 1 is
+        the cross-modal part.
 
     Returns
     -------
@@ -108,7 +116,9 @@ def mode_contributions(result: xr.Dataset) -> Figure:
     for ax, key, dim in zip(axes, ("deflection", second), ("station", "joint"), strict=True):
         if key is None:
             continue
-        share = result[f"mode_contribution_{key}"] / result[f"mean_square_{key}"]
+        share = result.get(f"mode_share_{key}")
+        if share is None:
+            share = result[f"mode_contribution_{key}"] / result[f"mean_square_{key}"]
         for mode in result["mode"].values[:6]:
             ax.plot(result[dim], share.sel(mode=mode), marker=".", label=f"mode {mode}")
         ax.set_ylabel(f"share of mean-square {key}")

@@ -55,7 +55,9 @@ def fan_diagram(fan: xr.Dataset, harmonics: int = 8) -> Figure:
     Parameters
     ----------
     fan : xarray.Dataset
-        From :func:`rotorrandom.blade.modes.fan_diagram`.
+        From :func:`rotorrandom.blade.modes.fan_diagram`, or the modes study
+        (:func:`rotorrandom.studies.modes.modes_study`, ``fan_frequency(rotor_speed,
+        fan_mode)``).
     harmonics : int
         Number of per-rev lines to draw.
 
@@ -67,6 +69,8 @@ def fan_diagram(fan: xr.Dataset, harmonics: int = 8) -> Figure:
     ax = fig.subplots()
     speed = fan["rotor_speed"].values
     unit = fan.attrs.get("frequency_unit", "rad/s")
+    if "fan_frequency" in fan:
+        fan = fan[["fan_frequency"]].rename(fan_frequency="natural_frequency", fan_mode="mode")
     for mode in fan["mode"].values:
         ax.plot(speed, fan["natural_frequency"].sel(mode=mode), lw=2, label=f"mode {mode}")
     top = float(fan["natural_frequency"].max())

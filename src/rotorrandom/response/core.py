@@ -8,26 +8,36 @@ held), whatever output frequencies ``omega`` are asked for the spectra.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Literal, get_args
+from typing import Any, get_args
 
 import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import InputError, UnstableSystemError
 from rotorrandom.loads import check_cross_spectral_matrix
+from rotorrandom.options import BendingMethod, check_option
+from rotorrandom.quantities import Quantity
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.grid import GRID_RTOL, frequency_grid
 from rotorrandom.response.modal import ComplexModes, RealModes, RealModesUncoupled
 
-__all__ = ["METHODS", "Method", "bending_response", "default_grid"]
+__all__ = ["METHODS", "OMEGA_MAX_PER_REV", "bending_response", "default_grid"]
 
-Method = Literal["admittance", "real-modes", "real-modes-uncoupled", "complex-modes"]
-METHODS: dict[str, type] = {
-    "admittance": Admittance,
-    "real-modes": RealModes,
-    "real-modes-uncoupled": RealModesUncoupled,
-    "complex-modes": ComplexModes,
-}
+#: The solver class of each word of :data:`rotorrandom.options.BendingMethod` (in its order).
+METHODS: dict[str, type] = dict(
+    zip(
+        get_args(BendingMethod),
+        (Admittance, RealModes, RealModesUncoupled, ComplexModes),
+        strict=True,
+    )
+)
+#: Upper end of the output frequencies of a spectrum figure, in multiples of Omega.
+OMEGA_MAX_PER_REV = Quantity(
+    "omega_max_per_rev",
+    minimum=0.0,
+    minimum_open=True,
+    description="upper end of the PSD frequency axis, omega / Omega [per rev]",
+)
 #: complex entries per chunk of frequencies: 2.5 MB per (n, m, m) complex array, which
 #: stays in cache (measured 2x faster than 32 MB chunks at m = 100)
 CHUNK_ENTRIES = 160_000
@@ -35,10 +45,7 @@ CHUNK_ENTRIES = 160_000
 
 def make_solver(model: Any, method: str, modes: int | None = None) -> Any:
     """The solver object of ``method`` for ``model`` (validates the option in one place)."""
-    if method not in METHODS:
-        raise InputError(
-            f"method = {method!r} is not allowed; choose one of {', '.join(get_args(Method))}"
-        )
+    check_option("method", method, BendingMethod)
     if method == "admittance" and modes is not None:
         raise InputError(
             f"modes = {modes!r}: mode truncation applies to the modal methods, not 'admittance'"
@@ -281,7 +288,7 @@ def bending_response(
     model: Any,
     loads: Any,
     omega: np.ndarray | None = None,
-    method: Method = "admittance",
+    method: BendingMethod = "admittance",
     modes: int | None = None,
     *,
     spectra: bool = True,

@@ -157,7 +157,7 @@ def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3
         dims = ("station", "station2") if key == "deflection" else ("joint", "joint2")
         add_statistics(ds, key, dims, cov, cov2, units, levels_arr, rate_unit)
     ds.attrs.update(
-        method="lyapunov",
+        method="periodic-lyapunov",  # options.SolutionRoute: the constant-system case
         frequency_unit=unit,
         states=int(A.shape[0]),
         source="scipy.linalg.solve_continuous_lyapunov on blade + gust filter",
