@@ -9,6 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 from rotorrandom import Blade, GustLoads, bending_response, load_dataset
+from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.cli import main
 from rotorrandom.response.approximations import (
     approximation_errors,
@@ -221,7 +222,7 @@ def test_bending_command(case_file, tmp_path):
     for name in ("bending_rms.png", "bending_psd.png", "bending_modes.png"):
         assert (out / name).stat().st_size > 1000
     # the file's RMS values are those of the API
-    blade = Blade.from_case(case_file)
+    blade = load_blade_case(case_file).build().blade
     model = blade.discretize(5)
     loads = GustLoads(
         model,

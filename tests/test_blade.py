@@ -7,6 +7,7 @@ from click.testing import CliRunner
 
 from rotorrandom import Blade
 from rotorrandom.blade.modes import fan_diagram, mode_table
+from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.errors import CaseError, InputError
 from rotorrandom.reference.rotating_beam import (
     rotating_beam_frequencies,
@@ -179,7 +180,7 @@ def test_report_tension_moment_converges_at_first_order():
     assert np.all(np.abs(observed_order(errors) - 1.0) < 0.1), errors
     hinged = unit_blade(6.0, root="hinged").discretize(50, tension_moment="report")
     assert hinged.natural_frequencies()[0] > 6.0 * (1 + 1e-3)
-    with pytest.raises(InputError, match="tension_moment='inboard'"):
+    with pytest.raises(InputError, match="tension_moment = 'inboard'"):
         unit_blade(6.0).discretize(10, tension_moment="inboard")
 
 
@@ -386,10 +387,13 @@ def test_fan_diagram_vectorised_equals_per_speed_models():
     [({"stations": [0.0, 0.5, 0.4, 1.0]}, r"strictly increasing; stations\[1\] = 0.5"),
      ({"flap_stiffness": [1.0, 0.0, 1.0, 1.0]}, r"flap_stiffness\[1\] = 0.0"),
      ({"mass_per_length": [1.0, 1.0, -2.0, 1.0]}, r"mass_per_length\[2\] = -2.0"),
-     ({"root": "pinned"}, "root='pinned' is not allowed; use one of cantilever, hinged"),
-     ({"root": "hinged", "rotor_speed": 0.0}, "rotor_speed=0.0 is not allowed for root='hinged'"),
+     ({"root": "pinned"}, "root = 'pinned': allowed values are 'cantilever', 'hinged'"),
+     ({"root": "hinged", "rotor_speed": 0.0}, "rotor_speed = 0.0: allowed for root = 'hinged'"),
      ({"chord": [0.1, 0.1]}, "chord has 2 values; the station table has 4"),
-     ({"units": "imperial"}, "units='imperial'")],
+     ({"units": "imperial"}, "units = 'imperial'"),
+     ({"rotor_speed": True}, r"rotor_speed = True: allowed is a finite number >= 0"),
+     ({"lift_slope": 0.0}, r"lift_slope = 0.0: allowed is a finite number > 0"),
+     ({"elements": 1001}, r"elements = 1001: allowed is an integer in \[2, 1000\]")],
 )
 def test_blade_validation_messages(kwargs, match):
     base = {"stations": [0.0, 0.3, 0.6, 1.0], "flap_stiffness": [1.0] * 4,
@@ -400,8 +404,10 @@ def test_blade_validation_messages(kwargs, match):
 
 def test_elements_and_chord_checks():
     blade = unit_blade(2.0)
-    with pytest.raises(InputError, match="elements=1 is not allowed"):
+    with pytest.raises(InputError, match=r"elements = 1: allowed is an integer in \[2, 1000\]"):
         blade.discretize(1)
+    with pytest.raises(InputError, match=r"elements \(len\(edges\) - 1\) = 1"):
+        blade.discretize(edges=[0.0, 1.0])
     with pytest.raises(InputError, match="edges must run from the hub radius"):
         blade.discretize(edges=[0.1, 0.5, 1.0])
     with pytest.raises(InputError, match="chord=None"):
@@ -416,7 +422,7 @@ def test_elements_and_chord_checks():
 # ---------------------------------------------------------------- case files
 def test_packaged_cases_load():
     for name, root in (("articulated", "hinged"), ("hingeless", "cantilever")):
-        blade = Blade.from_case(name)
+        blade = load_blade_case(name).build().blade
         assert blade.root == root
         assert blade.chord is not None
         assert blade.discretize().elements == 20
@@ -426,13 +432,13 @@ def test_packaged_cases_have_the_properties_their_comments_state():
     # The case files say which properties were fitted and to what: check those claims
     # (Lock number rho a c R^4 / I_beta, frequencies per rev) on the files as shipped.
     # Frequencies at the case's 20 elements, whose O(1/m^2) error is < 0.5 % here.
-    art = Blade.from_case("articulated")
+    art = load_blade_case("articulated").build().blade
     per_rev = mode_table(art.discretize(), 2)["frequency_per_rev"].values
     np.testing.assert_allclose(per_rev, [1.027, 2.7], rtol=5e-3)
     inertia = art.mass_per_length[0] * art.length**3 / 3  # about the hinge
     lock = art.air_density * art.lift_slope * art.chord[0] * art.tip_radius**4 / inertia
     assert lock == pytest.approx(8.66, abs=0.01)
-    hingeless = Blade.from_case("hingeless")
+    hingeless = load_blade_case("hingeless").build().blade
     first = mode_table(hingeless.discretize(), 1)["frequency_per_rev"].values[0]
     assert first == pytest.approx(1.12, rel=5e-3)
     inertia = hingeless.mass_per_length[0] * hingeless.tip_radius**3 / 3
@@ -448,20 +454,20 @@ def test_case_with_csv_table_and_errors(tmp_path):
         "0.2,2e4,8,0.3\n2.0,1.5e4,7,0.3\n4.0,1e4,6,0.25\n")
     (tmp_path / "case.toml").write_text(
         '[blade]\nroot = "cantilever"\nrotor_speed = 40.0\ntable = "blade.csv"\nelements = 12\n')
-    blade = Blade.from_case(tmp_path / "case.toml")
+    blade = load_blade_case(tmp_path / "case.toml").build().blade
     np.testing.assert_allclose(blade.stations, [0.2, 2.0, 4.0])
     assert blade.discretize().elements == 12
     (tmp_path / "bad.toml").write_text('[blade]\nroot = "cantilever"\nrotor_sped = 40.0\n')
     with pytest.raises(CaseError, match="did you mean 'rotor_speed'"):
-        Blade.from_case(tmp_path / "bad.toml")
+        load_blade_case(tmp_path / "bad.toml")
     (tmp_path / "bad.csv").write_text("station,mass_per_length\n0,1\n1,1\n")
     with pytest.raises(CaseError, match="missing column 'flap_stiffness'"):
         Blade.from_table(tmp_path / "bad.csv", rotor_speed=1.0)
     (tmp_path / "inline.toml").write_text(
         '[blade]\nrotor_speed = 1.0\nstations = [0.0, 1.0]\nflap_stiffness = [1.0, -1.0]\n'
         'mass_per_length = [1.0, 1.0]\n')
-    with pytest.raises(CaseError, match=r"flap_stiffness\[1\] = -1.0"):
-        Blade.from_case(tmp_path / "inline.toml")
+    with pytest.raises(CaseError, match=r"blade.flap_stiffness.list.1 = -1.0: allowed is a"):
+        load_blade_case(tmp_path / "inline.toml").build()
 
 
 # ---------------------------------------------------------------- command line
@@ -476,7 +482,7 @@ def test_modes_command_writes_table_figures_and_netcdf(tmp_path):
     for name in ("modes.nc", "mode_shapes.png", "fan_diagram.png"):
         assert (tmp_path / name).stat().st_size > 0
     ds = load_dataset(tmp_path / "modes.nc")
-    blade = Blade.from_case("articulated")
+    blade = load_blade_case("articulated").build().blade
     # the file holds what the API computes (same code path: round-off only)
     np.testing.assert_allclose(ds["natural_frequency"].values,
                                blade.discretize(20).natural_frequencies()[:4], rtol=1e-12)
@@ -516,7 +522,7 @@ def test_figures_are_matplotlib_figures_with_the_data():
 
     from rotorrandom.plotting import modes as plots
 
-    blade = Blade.from_case("hingeless")
+    blade = load_blade_case("hingeless").build().blade
     table = mode_table(blade.discretize(12), 3)
     fig = plots.mode_shapes(table, modes=3)
     assert isinstance(fig, Figure)

@@ -49,3 +49,103 @@ def test_bad_toml_and_missing_file(tmp_path):
     path.write_text("[rotor\n")
     with pytest.raises(CaseError, match="not valid TOML"):
         load_case(path, Case)
+
+
+# ------------------------------------------------------------------ blade case files
+BLADE = """
+[blade]
+rotor_speed = 30.0
+stations = [0.2, 3.0]
+flap_stiffness = 2e4
+mass_per_length = 6.0
+chord = 0.3
+"""
+
+
+@pytest.mark.parametrize(("table", "nearest"), [("bendng", "bending"), ("gusts", "gust")])
+def test_blade_case_file_refuses_a_misspelt_table(table, nearest):
+    import tomllib
+
+    from rotorrandom.cases.bending import BladeCaseFile
+
+    data = tomllib.loads(BLADE + f"\n[{table}]\n")
+    expected = rf"\[{table}\]: unknown table \(did you mean \[{nearest}\]"
+    with pytest.raises(CaseError, match=expected):
+        validate(BladeCaseFile, data)
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("rotor_speed = true", "blade.rotor_speed = True: Input should be a valid number"),
+        ('rotor_speed = "30"', "blade.rotor_speed = '30': Input should be a valid number"),
+        ("rotor_speed = [30.0]", r"blade.rotor_speed = \[30.0\]: Input should be a valid number"),
+        ("elements = 2.5", "blade.elements = 2.5: Input should be a valid integer"),
+        ("lift_slope = 0", r"blade.lift_slope = 0: allowed is a finite number > 0 \[rad-1\]"),
+    ],
+)
+def test_blade_table_refuses_wrong_types_and_values(tmp_path, line, expected):
+    from rotorrandom.cases.bending import load_blade_case
+
+    key = line.split(" = ")[0]
+    text = "\n".join(x for x in BLADE.splitlines() if not x.startswith(key + " "))
+    path = tmp_path / "case.toml"
+    path.write_text(text.replace("[blade]", f"[blade]\n{line}"))
+    with pytest.raises(CaseError, match=expected):
+        load_blade_case(path)
+
+
+def test_blade_table_and_blade_refuse_a_value_by_one_rule():
+    from rotorrandom.blade import Blade
+    from rotorrandom.cases.blade import BladeCase
+    from rotorrandom.errors import InputError
+
+    with pytest.raises(InputError) as api:
+        Blade.uniform(2.0, 6.0, 2e4, 30.0, air_density=-1.0)
+    with pytest.raises(CaseError) as case:
+        validate(BladeCase, {"rotor_speed": 30.0, "air_density": -1.0})
+    allowed = str(api.value).split(": ", 1)[1]
+    assert allowed == "allowed is a finite number >= 0 [kg m-3]"
+    assert allowed in str(case.value)
+
+
+@pytest.mark.parametrize(("name", "root"), [("articulated", "hinged"), ("hingeless", "cantilever")])
+def test_packaged_blade_cases_load_and_build(name, root):
+    from rotorrandom.cases.bending import load_blade_case
+    from rotorrandom.spectra import FirstOrder
+
+    case = load_blade_case(name)
+    built = case.build()
+    assert built.blade.root == root
+    assert built.blade.elements == case.blade.elements == case.bending_elements == 20
+    assert case.approximations.elements == 10  # its own default
+    # the default [gust]: first-order, b = 0.5 Omega, variance sigma^2 = 1
+    assert isinstance(built.gust_spectrum, FirstOrder)
+    assert built.gust_spectrum.variance() == pytest.approx(1.0, rel=1e-12)
+    model = built.blade.discretize(4)
+    assert case.loads(model).correlation == "full"
+
+
+def test_bending_elements_fall_back_to_the_blade_table():
+    from rotorrandom.cases.bending import BladeCaseFile
+
+    blade = {"rotor_speed": 30.0, "stations": [0.0, 1.0], "flap_stiffness": 1.0,
+             "mass_per_length": 1.0, "elements": 12}
+    assert validate(BladeCaseFile, {"blade": blade}).bending_elements == 12
+    given = validate(BladeCaseFile, {"blade": blade, "bending": {"elements": 7}})
+    assert given.bending_elements == 7
+    assert given.build().blade.elements == 12
+
+
+def test_bending_command_refuses_a_misspelt_table_before_writing(tmp_path):
+    from click.testing import CliRunner
+
+    from rotorrandom.cli import main
+
+    path = tmp_path / "case.toml"
+    path.write_text(BLADE + '\n[bendng]\nmethod = "real-modes"\n')
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["bending", str(path), "--out", str(out)])
+    assert result.exit_code == 1, result.output
+    assert "[bendng]: unknown table (did you mean [bending]?)" in result.output
+    assert not out.exists()

@@ -171,7 +171,8 @@ def test_frequency_dependent_loads_have_no_shaping_filter(model, gust):
 
 
 def test_bad_options_name_argument_value_and_allowed(model, gust):
-    with pytest.raises(InputError, match=r"'gaussian'.*full, exponential, von-karman"):
+    expected = r"correlation = 'gaussian': allowed values are 'full', 'exponential', 'von-karman'"
+    with pytest.raises(InputError, match=expected):
         GustLoads(model, gust, "gaussian")
     with pytest.raises(InputError, match="scale_length = None"):
         GustLoads(model, gust, "exponential")
@@ -209,5 +210,6 @@ def test_tabulated_loads_interpolate_and_check():
         TabulatedLoads(omega, bad)
     with pytest.raises(InputError, match="no finite shaping filter"):
         loads.input_factor()
-    with pytest.raises(InputError, match=r"frequency_unit = 'Hz'.*rad/s, per rev"):
+    expected = r"frequency_unit = 'Hz': allowed values are 'per rev', 'rad/s'"
+    with pytest.raises(InputError, match=expected):
         TabulatedLoads(omega, table, frequency_unit="Hz")  # was accepted silently

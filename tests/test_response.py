@@ -260,7 +260,7 @@ def test_lyapunov_agrees_with_integrated_spectra(blade_model, spectrum, correlat
         a, b = integrated[name].values, exact[name].values
         keep = b > 0  # the hinge moment of a hinged blade is zero
         np.testing.assert_allclose(a[keep], b[keep], rtol=10 * GRID_RTOL, err_msg=name)
-    assert exact.attrs["method"] == "lyapunov"
+    assert exact.attrs["method"] == "periodic-lyapunov"
 
 
 def test_lyapunov_refuses_loads_without_a_finite_filter(blade_model):

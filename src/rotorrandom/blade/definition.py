@@ -485,7 +485,18 @@ class Blade:
 
 
 def read_csv_table(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
-    """Read a station table from a CSV file with a header row; ``#`` lines are comments."""
+    """Read a station table from a CSV file with a header row; ``#`` lines are comments.
+
+    Parameters
+    ----------
+    path : path-like
+        The CSV file.
+
+    Returns
+    -------
+    dict of str to ndarray
+        One float array per column, keyed by the header.
+    """
     path = Path(path)
     if not path.is_file():
         raise CaseError(f"table file {str(path)!r} does not exist")

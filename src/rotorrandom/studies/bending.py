@@ -142,7 +142,7 @@ def bending_study(
         else schema.bending.psd_stations
         or list(np.asarray(model.joint_positions)[[0, model.elements // 2, -1]] + 1e-9)
     )
-    study = xr.merge(parts, join="exact", combine_attrs="drop")
+    study = xr.merge(parts, join="exact", combine_attrs="drop_conflicts")
     study = study.assign_coords(
         psd_station=("psd_station", np.asarray(psd_stations, dtype=float), {"units": "m"})
     )
