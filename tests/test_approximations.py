@@ -160,7 +160,7 @@ def test_bad_study_arguments_are_named(blade, model):
     from rotorrandom.errors import InputError
 
     loads = GustLoads(model, GUST)
-    with pytest.raises(InputError, match="max_modes = 0: must be an integer from 1 to 6"):
+    with pytest.raises(InputError, match="max_modes = 0: allowed is an integer >= 1"):
         approximation_errors(model, loads, max_modes=0)
     with pytest.raises(InputError, match=r"air_densities = \[\]: must be a non-empty"):
         approximation_study(blade, lambda m: GustLoads(m, GUST), [], 5)

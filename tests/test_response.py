@@ -309,7 +309,7 @@ def test_bad_arguments_are_named(blade_model):
         bending_response(blade_model, loads, method="direct")
     with pytest.raises(InputError, match=r"modes = 3.*modal methods"):
         bending_response(blade_model, loads, modes=3)
-    with pytest.raises(InputError, match="modes = 11: must be an integer from 1 to 10"):
+    with pytest.raises(InputError, match="modes = 11: allowed is at most 10"):
         bending_response(blade_model, loads, method="real-modes", modes=11)
     with pytest.raises(InputError, match=r"omega \(shape \(2,\)\): must be .* >= 0"):
         bending_response(blade_model, loads, omega=[-1.0, 2.0])

@@ -15,27 +15,27 @@ from rotorrandom.studies.bending import bending_study
 from rotorrandom.studies.modes import modes_study
 
 CASE = """
+[bending]
+psd_stations = [1.0, 3.0]
+
+[gust]
+correlation = "exponential"
+spanwise_scale = 1.5
+spectrum = "dryden"
+airspeed = 8.0
+scale_length = 20.0
+sigma = 2.0
+
 [blade]
 name = "study blade"
 root = "hinged"
-rotor_speed = 30.0
 elements = 5
+rotor_speed = 30.0
 stations = [0.3, 4.0]
-flap_stiffness = [3e4, 2e4]
 mass_per_length = [7.0, 5.0]
-chord = 0.3
+flap_stiffness = [3e4, 2e4]
 section_modulus = 3e-5
-
-[gust]
-spectrum = "dryden"
-sigma = 2.0
-scale_length = 20.0
-airspeed = 8.0
-correlation = "exponential"
-spanwise_scale = 1.5
-
-[bending]
-psd_stations = [1.0, 3.0]
+chord = 0.3
 """
 
 

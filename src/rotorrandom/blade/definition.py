@@ -56,30 +56,27 @@ ELEMENTS = Quantity(
 ROTOR_SPEED = Quantity("rotor_speed", "rad s-1", minimum=0.0, description="rotor speed Omega")
 #: Air density rho (0: the blade in vacuum, no aerodynamic damping).
 AIR_DENSITY = Quantity("air_density", "kg m-3", minimum=0.0, description="air density rho")
+
+
+def _positive(name: str, unit: str, description: str) -> Quantity:
+    """A quantity that must be a finite number > 0."""
+    return Quantity(name, unit, minimum=0.0, minimum_open=True, description=description)
+
+
 #: Lift-curve slope a of the blade section (5.7 in the report, Appendix C).
-LIFT_SLOPE = Quantity(
-    "lift_slope", "rad-1", minimum=0.0, minimum_open=True, description="lift-curve slope a"
-)
+LIFT_SLOPE = _positive("lift_slope", "rad-1", "lift-curve slope a")
 #: Radius of a station from the rotation axis (the first station is the hub radius).
 STATION = Quantity("station", "m", minimum=0.0, description="radius from the rotation axis")
 #: Root-to-tip length of the flexible blade.
-BLADE_LENGTH = Quantity(
-    "length", "m", minimum=0.0, minimum_open=True, description="root-to-tip length"
-)
+BLADE_LENGTH = _positive("length", "m", "root-to-tip length")
 #: Flap bending stiffness EI at a station.
-FLAP_STIFFNESS = Quantity(
-    "flap_stiffness", "N m2", minimum=0.0, minimum_open=True, description="flap stiffness EI"
-)
+FLAP_STIFFNESS = _positive("flap_stiffness", "N m2", "flap stiffness EI")
 #: Mass per length at a station.
-MASS_PER_LENGTH = Quantity(
-    "mass_per_length", "kg m-1", minimum=0.0, minimum_open=True, description="mass per length"
-)
+MASS_PER_LENGTH = _positive("mass_per_length", "kg m-1", "mass per length")
 #: Blade chord at a station (for the aerodynamic damping and gust forces, eq. 4.1.1).
-CHORD = Quantity("chord", "m", minimum=0.0, minimum_open=True, description="blade chord c")
+CHORD = _positive("chord", "m", "blade chord c")
 #: Flap-bending section modulus Z = I / y_max at a station (stress sigma = M / Z, eq. 4.4.20).
-SECTION_MODULUS = Quantity(
-    "section_modulus", "m3", minimum=0.0, minimum_open=True, description="section modulus Z"
-)
+SECTION_MODULUS = _positive("section_modulus", "m3", "section modulus Z")
 
 #: Default number of rigid elements of a blade (and of the ``[blade]`` table).
 DEFAULT_ELEMENTS = 20

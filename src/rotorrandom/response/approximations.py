@@ -44,6 +44,7 @@ from rotorrandom.response.core import (
     default_grid,
     make_solver,
 )
+from rotorrandom.response.modal import check_mode_count
 
 __all__ = ["APPROXIMATIONS", "approximation_errors", "approximation_study", "lock_number"]
 
@@ -146,13 +147,7 @@ def approximation_errors(model: Any, loads: Any, max_modes: int | None = None) -
         ``spectral_error(approximation)``; and the exact RMS values.
     """
     m = np.asarray(model.mass).shape[0]
-    if max_modes is not None and (
-        isinstance(max_modes, bool)
-        or not isinstance(max_modes, int | np.integer)
-        or not 1 <= max_modes <= m
-    ):
-        raise InputError(f"max_modes = {max_modes!r}: must be an integer from 1 to {m}")
-    n_trunc = min(4, m - 1) if max_modes is None else int(max_modes)
+    n_trunc = min(4, m - 1) if max_modes is None else check_mode_count(max_modes, m, "max_modes")
     cases = {name: (method, fh, mh, None) for name, (method, fh, mh) in APPROXIMATIONS.items()}
     for n in range(1, n_trunc + 1):
         cases[f"{n} modes"] = ("real-modes", None, None, n)

@@ -36,24 +36,37 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
+from rotorrandom.blade.modes import MODES
 from rotorrandom.errors import InputError, UnstableSystemError
 from rotorrandom.response.admittance import dynamic_stiffness, solve_sandwich
 
-__all__ = ["ComplexModes", "RealModes", "RealModesUncoupled"]
+__all__ = ["ComplexModes", "RealModes", "RealModesUncoupled", "check_mode_count"]
 
 ModalHook = Callable[[np.ndarray], np.ndarray] | None
 
 
-def _check_modes(modes: int | None, available: int) -> int:
+def check_mode_count(modes: int | None, available: int, name: str = "modes") -> int:
+    """``modes`` checked by :data:`~rotorrandom.blade.modes.MODES` and at most ``available``.
+
+    Parameters
+    ----------
+    modes : int or None
+        The count asked for (None: all ``available``).
+    available : int
+        The model's number of modes m.
+    name : str
+        Name in the message.
+
+    Returns
+    -------
+    int
+    """
     if modes is None:
         return available
-    if (
-        isinstance(modes, bool)
-        or not isinstance(modes, int | np.integer)
-        or not (1 <= modes <= available)
-    ):
-        raise InputError(f"modes = {modes!r}: must be an integer from 1 to {available}")
-    return int(modes)
+    count = MODES.check(modes, name)
+    if count > available:
+        raise InputError(f"{name} = {modes!r}: allowed is at most {available}, the model's m")
+    return count
 
 
 class _ModalMethod:
@@ -104,7 +117,7 @@ class RealModes(_ModalMethod):
             omega2 = np.asarray(omega, dtype=float) ** 2
         else:
             omega2, shapes = scipy.linalg.eigh(stiffness, mass)
-        n = _check_modes(modes, omega2.size)
+        n = check_mode_count(modes, omega2.size)
         self.shapes = shapes[:, :n]  # Phi, mass-normalised columns
         self.omega2 = omega2[:n]
         self.natural_frequencies = np.sqrt(np.clip(omega2[:n], 0.0, None))
@@ -215,7 +228,7 @@ class ComplexModes(_ModalMethod):
             )
         order = np.argsort(np.abs(lam), kind="stable")
         lam, psi = lam[order], psi[:, order]
-        n = _check_modes(modes, m)
+        n = check_mode_count(modes, m)
         keep = np.zeros(lam.size, dtype=bool)
         keep[: 2 * n] = True
         # never split a conjugate pair

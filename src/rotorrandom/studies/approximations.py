@@ -8,36 +8,29 @@ density), with ``[approximations] elements`` and ``max_modes``.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import xarray as xr
 
 from rotorrandom.blade.definition import ELEMENTS
 from rotorrandom.blade.modes import MODES
-from rotorrandom.cases.bending import BladeCaseFile
 from rotorrandom.response.approximations import approximation_study
-from rotorrandom.studies.bending import read_blade_case
+from rotorrandom.studies.bending import BladeCaseLike, read_blade_case
 
 __all__ = ["approximations_study"]
 
 
 def approximations_study(
-    case: str | os.PathLike[str] | BladeCaseFile,
-    elements: int | None = None,
-    max_modes: int | None = None,
+    case: BladeCaseLike, elements: int | None = None, max_modes: int | None = None
 ) -> xr.Dataset:
     """Errors of the Section 6.3 approximations over the Lock numbers of a blade case.
 
     Parameters
     ----------
-    case : path-like, str or BladeCaseFile
-        A blade case file, ``"articulated"`` / ``"hingeless"``, or a validated case.
-    elements : int, optional
-        Rigid elements (default: ``[approximations] elements``).
-    max_modes : int, optional
-        Truncations ``N = 1 .. max_modes`` (default: ``[approximations] max_modes``;
-        at most ``elements - 1``).
+    case : BladeCaseLike
+        As for :func:`~rotorrandom.studies.bending.bending_study`.
+    elements, max_modes : int, optional
+        Rigid elements and the largest mode truncation ``N = 1 .. max_modes`` (at most
+        ``elements - 1``); default: ``[approximations] elements``, ``max_modes``.
 
     Returns
     -------

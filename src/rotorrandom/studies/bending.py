@@ -20,13 +20,16 @@ from rotorrandom.errors import InputError
 from rotorrandom.options import BendingMethod, check_option
 from rotorrandom.response import bending_response, bending_rms
 
-__all__ = ["PSD_POINTS", "bending_study", "read_blade_case"]
+__all__ = ["PSD_POINTS", "BladeCaseLike", "bending_study", "read_blade_case"]
+
+#: What a study takes as its case: a TOML file, a packaged case name, or a validated case.
+BladeCaseLike = str | os.PathLike[str] | BladeCaseFile
 
 #: Frequencies of the PSD axis, from 0 to ``omega_max_per_rev`` Omega.
 PSD_POINTS = 600
 
 
-def read_blade_case(case: str | os.PathLike[str] | BladeCaseFile) -> BladeCaseFile:
+def read_blade_case(case: BladeCaseLike) -> BladeCaseFile:
     """A validated blade case: ``case`` itself, or the file (or packaged case) it names.
 
     Parameters
@@ -72,7 +75,7 @@ def _mode_shares(modal: xr.Dataset) -> xr.Dataset:
 
 
 def bending_study(
-    case: str | os.PathLike[str] | BladeCaseFile,
+    case: BladeCaseLike,
     elements: int | None = None,
     method: BendingMethod | None = None,
     stations: list[float] | tuple[float, ...] | None = None,
@@ -81,8 +84,9 @@ def bending_study(
 
     Parameters
     ----------
-    case : path-like, str or BladeCaseFile
-        A blade case file, ``"articulated"`` / ``"hingeless"``, or a validated case.
+    case : BladeCaseLike
+        A blade case file, ``"articulated"`` / ``"hingeless"``, or a validated case
+        (:func:`read_blade_case`).
     elements : int, optional
         Rigid elements (default: :attr:`BladeCaseFile.bending_elements`).
     method : {"admittance", "real-modes", "real-modes-uncoupled", "complex-modes"}, optional

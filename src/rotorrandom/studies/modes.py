@@ -7,16 +7,13 @@ a multiple of the rotor speed, merged under distinct names.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import xarray as xr
 
 from rotorrandom.blade.definition import ELEMENTS
 from rotorrandom.blade.modes import MODES, fan_diagram, mode_table
-from rotorrandom.cases.bending import BladeCaseFile
 from rotorrandom.quantities import check_integer, check_number
-from rotorrandom.studies.bending import read_blade_case
+from rotorrandom.studies.bending import BladeCaseLike, read_blade_case
 
 __all__ = ["FAN_MODES", "modes_study"]
 
@@ -25,7 +22,7 @@ FAN_MODES = 5
 
 
 def modes_study(
-    case: str | os.PathLike[str] | BladeCaseFile,
+    case: BladeCaseLike,
     elements: int | None = None,
     modes: int = 6,
     max_speed_ratio: float = 1.5,
@@ -35,10 +32,10 @@ def modes_study(
 
     Parameters
     ----------
-    case : path-like, str or BladeCaseFile
-        A blade case file, ``"articulated"`` / ``"hingeless"``, or a validated case.
+    case : BladeCaseLike
+        As for :func:`~rotorrandom.studies.bending.bending_study`; its ``[blade]``
+        table (with ``elements``, the default of ``elements`` here).
     elements : int, optional
-        Rigid elements (default: ``[blade] elements``).
     modes : int
         Modes in the table (the fan diagram keeps at most :data:`FAN_MODES`).
     max_speed_ratio : float
