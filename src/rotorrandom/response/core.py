@@ -8,7 +8,7 @@ held), whatever output frequencies ``omega`` are asked for the spectra.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, get_args
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -23,14 +23,11 @@ from rotorrandom.response.modal import ComplexModes, RealModes, RealModesUncoupl
 
 __all__ = ["METHODS", "OMEGA_MAX_PER_REV", "bending_response", "default_grid"]
 
-#: The solver class of each word of :data:`rotorrandom.options.BendingMethod` (in its order).
-METHODS: dict[str, type] = dict(
-    zip(
-        get_args(BendingMethod),
-        (Admittance, RealModes, RealModesUncoupled, ComplexModes),
-        strict=True,
-    )
-)
+#: The solver class of each word of :data:`rotorrandom.options.BendingMethod`, by its
+#: ``name`` (``tests/test_studies_bending.py`` checks that the two hold the same words).
+METHODS: dict[str, type] = {
+    solver.name: solver for solver in (Admittance, RealModes, RealModesUncoupled, ComplexModes)
+}
 #: Upper end of the output frequencies of a spectrum figure, in multiples of Omega.
 OMEGA_MAX_PER_REV = Quantity(
     "omega_max_per_rev",
