@@ -37,7 +37,7 @@ from pydantic import Field, PrivateAttr
 from rotorrandom.blade.definition import ELEMENTS, STATION, Blade
 from rotorrandom.blade.modes import MODES
 from rotorrandom.cases.base import CaseFile, CaseModel, read_toml, resolve_case, validate
-from rotorrandom.cases.blade import BladeCase
+from rotorrandom.cases.blade import BladeCase, quantity_extra
 from rotorrandom.cases.gust import GustCase
 from rotorrandom.loads import GustLoads
 from rotorrandom.options import BendingMethod
@@ -74,6 +74,7 @@ class BendingCase(CaseModel):
     psd_stations: list[STATION.annotated()] | None = Field(  # type: ignore[valid-type]
         default=None,
         description="radii for the PSD figure (nearest joints); absent: root, middle, tip",
+        json_schema_extra=quantity_extra(STATION),
     )
     omega_max_per_rev: OMEGA_MAX_PER_REV.annotated() = 12.0  # type: ignore[valid-type]
 
@@ -82,7 +83,10 @@ class ApproximationsCase(CaseModel):
     """The ``[approximations]`` table of ``rotorrandom approximations`` (every key optional)."""
 
     air_density_factors: list[AIR_DENSITY_FACTOR.annotated()] = Field(  # type: ignore[valid-type]
-        default=[0.5, 1.0, 2.0], min_length=1
+        default=[0.5, 1.0, 2.0],
+        min_length=1,
+        description=AIR_DENSITY_FACTOR.description,
+        json_schema_extra=quantity_extra(AIR_DENSITY_FACTOR),
     )
     elements: ELEMENTS.annotated(  # type: ignore[valid-type]
         description="rigid elements of the approximation study, which solves every "

@@ -27,10 +27,11 @@ or as ``table = "blade.csv"`` (columns ``station``, ``flap_stiffness``,
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, get_args
 
 import numpy as np
 from pydantic import Discriminator, Field, Tag, field_validator
+from pydantic.fields import FieldInfo
 
 from rotorrandom.blade.definition import (
     AIR_DENSITY,
@@ -52,7 +53,24 @@ from rotorrandom.errors import CaseError, InputError
 from rotorrandom.options import RootCondition, Units
 from rotorrandom.quantities import Quantity
 
-__all__ = ["BladeCase"]
+__all__ = ["BladeCase", "quantity_extra"]
+
+
+def quantity_extra(quantity: Quantity) -> dict[str, Any]:
+    """The unit and limits a quantity's schema type carries, for a field of a list of them.
+
+    Parameters
+    ----------
+    quantity : Quantity
+
+    Returns
+    -------
+    dict
+        The ``json_schema_extra`` of :meth:`Quantity.annotated` (what the case-file
+        reference reads).
+    """
+    info = next(a for a in get_args(quantity.annotated()) if isinstance(a, FieldInfo))
+    return dict(info.json_schema_extra or {})
 
 
 def _list_or_number(value: Any) -> str:
@@ -60,18 +78,23 @@ def _list_or_number(value: Any) -> str:
 
 
 def _column(quantity: Quantity) -> Any:
-    """Schema type of a station column: a list of values, or one value for every station.
+    """Schema type of an optional station column: a list of values, or one for every station.
 
     Each value is checked by the quantity's rule; the discriminator picks the branch,
     so a wrong value gets one message, not one per branch of the union.
     """
     item = quantity.annotated()
-    return Annotated[
+    column = Annotated[
         Annotated[list[item], Tag("list")] | Annotated[item, Tag("number")],
         Discriminator(_list_or_number),
-        Field(description=f"{quantity.description} at the stations (or one for all)"),
     ]
-
+    return Annotated[
+        column | None,
+        Field(
+            description=f"{quantity.description} at the stations (or one for all)",
+            json_schema_extra=quantity_extra(quantity),
+        ),
+    ]
 
 FlapStiffness = _column(FLAP_STIFFNESS)
 MassPerLength = _column(MASS_PER_LENGTH)
@@ -103,12 +126,14 @@ class BladeCase(CaseModel):
         default=None, description="CSV station table, relative to the case file's folder"
     )
     stations: list[STATION.annotated()] | None = Field(  # type: ignore[valid-type]
-        default=None, description="station radii from the rotation axis, increasing [m]"
+        default=None,
+        description="station radii from the rotation axis, increasing",
+        json_schema_extra=quantity_extra(STATION),
     )
-    flap_stiffness: FlapStiffness | None = None
-    mass_per_length: MassPerLength | None = None
-    chord: Chord | None = None
-    section_modulus: SectionModulus | None = None
+    flap_stiffness: FlapStiffness = None
+    mass_per_length: MassPerLength = None
+    chord: Chord = None
+    section_modulus: SectionModulus = None
 
     @field_validator("stations")
     @classmethod
