@@ -149,3 +149,18 @@ def test_bending_command_refuses_a_misspelt_table_before_writing(tmp_path):
     assert result.exit_code == 1, result.output
     assert "[bendng]: unknown table (did you mean [bending]?)" in result.output
     assert not out.exists()
+
+
+def test_readme_blade_case_blocks_load_and_build(tmp_path):
+    import re
+    from pathlib import Path
+
+    from rotorrandom.cases.bending import load_blade_case
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    blocks = [b for b in re.findall(r"```toml\n(.*?)```", readme, re.S) if "[blade]" in b]
+    assert blocks
+    for i, text in enumerate(blocks):
+        path = tmp_path / f"block{i}.toml"
+        path.write_text(text)
+        assert load_blade_case(path).build().blade.chord is not None

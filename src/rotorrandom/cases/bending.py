@@ -70,7 +70,7 @@ class BendingCase(CaseModel):
         optional=True,
         description="rigid elements of the bending study; absent: [blade] elements",
     ) = None
-    method: BendingMethod = "admittance"
+    method: BendingMethod = Field(default="admittance", description="response method")
     psd_stations: list[STATION.annotated()] | None = Field(  # type: ignore[valid-type]
         default=None,
         description="radii for the PSD figure (nearest joints); absent: root, middle, tip",

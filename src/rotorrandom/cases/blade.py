@@ -113,8 +113,10 @@ class BladeCase(CaseModel):
     """
 
     name: str = Field(default="blade", description="label for figures and files")
-    units: Units = "SI"
-    root: RootCondition = "cantilever"
+    units: Units = Field(default="SI", description="unit system of every number of the table")
+    root: RootCondition = Field(
+        default="cantilever", description="clamped (hingeless) root or flap hinge"
+    )
     rotor_speed: ROTOR_SPEED.annotated()  # type: ignore[valid-type]
     lift_slope: LIFT_SLOPE.annotated() = DEFAULT_LIFT_SLOPE  # type: ignore[valid-type]
     air_density: AIR_DENSITY.annotated() = DEFAULT_AIR_DENSITY  # type: ignore[valid-type]
