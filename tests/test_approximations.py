@@ -9,6 +9,7 @@ import pytest
 from click.testing import CliRunner
 
 from rotorrandom import Blade, GustLoads, bending_response, load_dataset
+from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.cli import main
 from rotorrandom.response.approximations import (
     approximation_errors,
@@ -159,7 +160,7 @@ def test_bad_study_arguments_are_named(blade, model):
     from rotorrandom.errors import InputError
 
     loads = GustLoads(model, GUST)
-    with pytest.raises(InputError, match="max_modes = 0: must be an integer from 1 to 6"):
+    with pytest.raises(InputError, match="max_modes = 0: allowed is an integer >= 1"):
         approximation_errors(model, loads, max_modes=0)
     with pytest.raises(InputError, match=r"air_densities = \[\]: must be a non-empty"):
         approximation_study(blade, lambda m: GustLoads(m, GUST), [], 5)
@@ -221,7 +222,7 @@ def test_bending_command(case_file, tmp_path):
     for name in ("bending_rms.png", "bending_psd.png", "bending_modes.png"):
         assert (out / name).stat().st_size > 1000
     # the file's RMS values are those of the API
-    blade = Blade.from_case(case_file)
+    blade = load_blade_case(case_file).build().blade
     model = blade.discretize(5)
     loads = GustLoads(
         model,
