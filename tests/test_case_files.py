@@ -12,8 +12,6 @@ import tomllib
 from pathlib import Path
 
 import pytest
-
-pytest.importorskip("rotorrandom.cases.bending")  # TODO(integration): remove when merged
 import tomli_w
 from click.testing import CliRunner
 from hypothesis import given, settings

@@ -43,11 +43,37 @@ class CaseKind:
     marks: tuple[str, ...]
     commands: tuple[str, ...]
     packaged: tuple[str, ...]
+    builder: str | None = None  # "module:function(path)"; None: the schema's build(base=)
 
     def model(self) -> type[BaseModel]:
         """The whole-file schema class (a :class:`~rotorrandom.cases.base.CaseFile`)."""
-        module, name = self.schema.split(":")
-        return getattr(importlib.import_module(module), name)
+        return _named(self.schema)
+
+    def build(self, case: BaseModel, path: Path) -> Any:
+        """The domain objects of a validated case of this kind (what a command would run).
+
+        Parameters
+        ----------
+        case : CaseFile
+            The validated file.
+        path : pathlib.Path
+            Where it was read from (relative table files are taken from its folder).
+
+        Returns
+        -------
+        object
+            The kind's built objects (blade and gust, rig model, sweep points).
+        """
+        if self.builder is not None:
+            return _named(self.builder)(path)
+        return case.build(base=path.parent)
+
+
+def _named(reference: str) -> Any:
+    """The object ``module:name`` (kinds refer to their schemas and builders lazily, so
+    that this registry does not import every model of the package)."""
+    module, name = reference.split(":")
+    return getattr(importlib.import_module(module), name)
 
 
 #: Every kind of case file, in the order :func:`detect_kind` tries them.
@@ -57,7 +83,7 @@ CASE_KINDS: dict[str, CaseKind] = {
         "rotorrandom.cases.sweep:SweepFile",
         ("sweep", "grid"),
         ("sweep",),
-        ("sweep-flapping",),
+        ("sweep-flapping",), builder="rotorrandom.sweep.grid:load_sweep",
     ),
     "blade": CaseKind(
         "blade",
@@ -131,9 +157,7 @@ def check_case(case: str | os.PathLike[str], kind: str | None = None) -> Checked
     else:
         found = CASE_KINDS[check_option("kind", kind, CaseKindName)]
     model = validate(found.model(), data, source=str(path))
-    build = getattr(model, "build", None)
-    built = build(base=path.parent) if callable(build) else None
-    return CheckedCase(found, path, model, built)
+    return CheckedCase(found, path, model, found.build(model, path))
 
 
 def resolved_toml(case: BaseModel) -> str:

@@ -20,6 +20,7 @@ from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 
 from rotorrandom.cases.kinds import CASE_KINDS
+from rotorrandom.sweep.models import MODELS
 
 __all__ = ["case_reference", "field_rows", "model_reference", "type_name"]
 
@@ -213,12 +214,26 @@ def case_reference() -> str:
     parts = [_HEADER]
     for kind in CASE_KINDS.values():
         model = kind.model()
-        doc = (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ")
+        doc = " ".join((model.__doc__ or "").strip().split("\n\n")[0].split())
         uses = ", ".join(f"`rotorrandom {c}`" for c in kind.commands)
         packaged = ", ".join(f"`{p}`" for p in kind.packaged)
         intro = f"{doc}\n\nTaken by {uses}. Packaged: {packaged}."
         parts.append(model_reference(f"{kind.name.capitalize()} case", model, intro))
+        if kind.name == "sweep":
+            parts.append(_sweep_models())
     return "\n".join(parts).rstrip() + "\n"
+
+
+def _sweep_models() -> str:
+    """The parameters of every registered sweep model (the keys of [grid] and [fixed])."""
+    lines = []
+    for name, model in sorted(MODELS.items()):
+        lines += [f"### Sweep model `{name}`: the keys of `[grid]` and `[fixed]`", ""]
+        doc = (model.parameters.__doc__ or "").strip().splitlines()
+        if doc:
+            lines += [doc[0], ""]
+        lines += _table(field_rows(model.parameters))
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":  # pragma: no cover
