@@ -29,6 +29,8 @@ import numbers
 from dataclasses import dataclass
 from typing import Annotated, Any
 
+from pydantic import AfterValidator, Field
+
 from rotorrandom.errors import InputError
 
 __all__ = ["Quantity", "check_integer", "check_number"]
@@ -102,10 +104,8 @@ def check_integer(
 
     Parameters
     ----------
-    name : str
-        Argument name for the message.
-    value : object
-        What was given.
+    name, value
+        As for :func:`check_number`.
     minimum, maximum : int, optional
         Inclusive bounds.
 
@@ -216,8 +216,6 @@ class Quantity:
         typing type
             ``Annotated[float, ...]`` (``int`` for a count), ``| None`` if optional.
         """
-        from pydantic import AfterValidator, Field
-
         base: Any = int if self.integer else float
 
         def run(value: Any) -> Any:

@@ -121,7 +121,7 @@ def frequency(frequency_unit: str) -> str:
     Parameters
     ----------
     frequency_unit : {"rad/s", "per rev", "Hz", "cycles/rev"}
-        The package's frequency unit.
+        The package's frequency unit of the coordinate.
 
     Returns
     -------
@@ -137,7 +137,7 @@ def frequency_attrs(frequency_unit: str) -> dict[str, str]:
     Parameters
     ----------
     frequency_unit : {"rad/s", "per rev", "Hz", "cycles/rev"}
-        The package's frequency unit.
+        The package's frequency unit, kept as an attribute.
 
     Returns
     -------
@@ -153,7 +153,7 @@ def time(frequency_unit: str) -> str:
     Parameters
     ----------
     frequency_unit : {"rad/s", "per rev", "Hz", "cycles/rev"}
-        The package's frequency unit.
+        The package's frequency unit of the spectra.
 
     Returns
     -------
@@ -168,7 +168,7 @@ def rate(frequency_unit: str) -> str:
     Parameters
     ----------
     frequency_unit : {"rad/s", "per rev", "Hz", "cycles/rev"}
-        The package's frequency unit.
+        The package's frequency unit of the spectra the rates come from.
 
     Returns
     -------

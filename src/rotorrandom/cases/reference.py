@@ -51,6 +51,7 @@ def type_name(annotation: Any) -> str:
     Returns
     -------
     str
+        For the "type" column of the reference page.
     """
     annotation = _strip(annotation)
     origin = get_origin(annotation)

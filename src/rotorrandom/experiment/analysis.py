@@ -35,6 +35,7 @@ import xarray as xr
 from scipy.optimize import least_squares
 
 from rotorrandom.errors import InputError, RecordError
+from rotorrandom.estimation import coherence, plan_record, psd
 from rotorrandom.experiment.azimuth import azimuth_series, to_azimuth
 from rotorrandom.experiment.inflow import (
     IEC_COHERENCE_DECAY,
@@ -218,8 +219,6 @@ def record_length_check(
         :func:`rotorrandom.estimation.plan_record`), ``long_enough`` (bool) and
         ``message``.
     """
-    from rotorrandom.estimation import plan_record
-
     attrs = spectrum.attrs
     res = float(attrs["resolution"] if resolution is None else resolution)
     fs = float(attrs["sample_rate"])
@@ -326,8 +325,6 @@ def analyze_records(
         ``azimuth_bin``; attrs with the fitted ``scale_length``, its
         ``scale_length_error``, and the record-length check.
     """
-    from rotorrandom.estimation import coherence, psd
-
     names = {
         "flapping": FLAPPING,
         "azimuth_pulse": AZIMUTH_PULSE,

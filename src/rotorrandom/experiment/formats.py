@@ -25,6 +25,7 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pyuff
 import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
@@ -232,7 +233,6 @@ def _id4_text(attrs: dict) -> str:
 
 
 def _write_uff(record: xr.Dataset, path: Path, *, binary: bool) -> None:
-    import pyuff
 
     time = record["time"].values
     dt = 1.0 / float(record.attrs["sample_rate"])
@@ -273,8 +273,6 @@ def _write_uff(record: xr.Dataset, path: Path, *, binary: bool) -> None:
 
 
 def _read_uff(path: Path) -> xr.Dataset:
-    import pyuff
-
     try:
         sets = pyuff.UFF(str(path)).read_sets()
     except Exception as exc:  # pyuff raises bare Exceptions on malformed files

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+from scipy.signal import get_window
 
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.flapping import FlappingEquation, TeeterRotor, flapping_psd
@@ -154,8 +155,6 @@ def welch_kernel(offsets: Any, segment_length: int, sample_rate: float, window: 
     -------
     numpy.ndarray
     """
-    from scipy.signal import get_window
-
     w = get_window(window, int(segment_length))
     d = np.asarray(offsets, dtype=float)
     phase = np.exp(-1j * np.multiply.outer(d, np.arange(w.size)) / float(sample_rate))

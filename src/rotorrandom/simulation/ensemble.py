@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 import xarray as xr
+from tqdm.auto import tqdm
 
 from rotorrandom import units
 from rotorrandom.errors import InputError
@@ -328,8 +329,6 @@ def simulate(
     args = (revolutions,)
     kwargs = {"block_revolutions": block_revolutions, "store_records": store_records}
 
-    from tqdm.auto import tqdm
-
     with tqdm(total=n_blocks, desc="simulate", unit="block", disable=not progress) as bar:
         if client is None:
             results = []
@@ -337,6 +336,7 @@ def simulate(
                 results.append(simulate_block(problem, size, *args, stream, config, **kwargs))
                 bar.update(1)
         else:
+            # lazily: distributed costs 0.3 s to import (measured), paid only with a client
             from distributed import as_completed
 
             shared = client.scatter(problem, broadcast=True)
