@@ -61,7 +61,7 @@ TeeterMethod = Literal["harmonic", "constant", "averaged"]
 IdentificationMethod = Literal["harmonic", "constant", "report", "averaged"]
 """Models of the airload inference (Section 5.1)."""
 SolutionRoute = Literal["periodic-lyapunov", "harmonic-transfer", "quadrature", "monte-carlo"]
-"""How a mean square was obtained; the word every result's ``route`` attribute uses."""
+"""How a mean square was obtained: the words of the results' ``method`` / ``route`` attributes."""
 
 # ----------------------------------------------------------------------------- models
 Correlation = Literal["full", "exponential", "von-karman"]
