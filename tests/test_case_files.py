@@ -189,3 +189,39 @@ def test_reference_lists_every_table_of_every_kind():
     for kind in CASE_KINDS.values():
         for table in kind.model().model_fields:
             assert f"[{table}]" in page
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    root=st.sampled_from(["cantilever", "hinged"]),
+    rotor_speed=st.floats(min_value=1.0, max_value=100.0),
+    steps=st.lists(st.floats(min_value=0.05, max_value=3.0), min_size=1, max_size=5),
+    stiffness=positive,
+    mass=positive,
+    elements=st.integers(min_value=2, max_value=200),
+    method=st.sampled_from(["admittance", "real-modes", "real-modes-uncoupled",
+                            "complex-modes"]),
+    gust=st.sampled_from(["first-order", "dryden", "von-karman"]),
+    factors=st.lists(st.floats(min_value=0.1, max_value=4.0), min_size=1, max_size=4),
+)
+def test_blade_case_file_round_trips_through_the_check_output(
+    root, rotor_speed, steps, stiffness, mass, elements, method, gust, factors
+):
+    """A valid blade case, printed by ``check`` (resolved_toml), reads back to itself."""
+    from rotorrandom.cases.bending import BladeCaseFile
+
+    stations = [0.2]
+    for step in steps:
+        stations.append(stations[-1] + step)
+    data = {
+        "blade": {"root": root, "rotor_speed": rotor_speed, "stations": stations,
+                  "flap_stiffness": stiffness, "mass_per_length": mass, "chord": 0.3,
+                  "elements": elements},
+        "gust": {"spectrum": gust},
+        "bending": {"method": method},
+        "approximations": {"air_density_factors": factors},
+    }
+    case = validate(BladeCaseFile, data)
+    again = validate(BladeCaseFile, tomllib.loads(resolved_toml(case)))
+    assert again == case
+    assert again.build().blade.elements == elements
