@@ -163,7 +163,7 @@ def check_case(case: str | os.PathLike[str], kind: str | None = None) -> Checked
 def resolved_toml(case: BaseModel) -> str:
     """A validated case as TOML text, defaults filled in; absent keys as comments.
 
-    Reading the text back gives the same case (``tests/test_cases.py`` checks it).
+    Reading the text back gives the same case (``tests/test_case_files.py`` checks it).
 
     Parameters
     ----------
@@ -175,20 +175,29 @@ def resolved_toml(case: BaseModel) -> str:
     str
     """
     data = case.model_dump(mode="json")
-    lines = []
     top = {k: v for k, v in data.items() if not isinstance(v, dict)}
-    if top:
-        lines.append(tomli_w.dumps(_present(top)))
+    lines = _key_lines(top)
     for table, values in data.items():
-        if not isinstance(values, dict):
-            continue
-        body = tomli_w.dumps({table: _present(values)}, multiline_strings=False).rstrip()
-        absent = [k for k, v in values.items() if v is None]
-        lines.append(body if body else f"[{table}]")
-        lines += [f"# {k} = (absent)" for k in absent]
-        lines.append("")
-    return "\n".join(lines)
+        if isinstance(values, dict):
+            lines += ["", f"[{table}]", *_key_lines(values)]
+    return "\n".join(lines).strip() + "\n"
 
 
-def _present(values: dict[str, Any]) -> dict[str, Any]:
-    return {k: v for k, v in values.items() if v is not None}
+def _key_lines(values: dict[str, Any]) -> list[str]:
+    """``key = value`` lines (lists inline); a None value (absent key) as a comment."""
+    return [
+        f"# {key} = (absent)" if value is None else f"{_toml_key(key)} = {_toml_value(value)}"
+        for key, value in values.items()
+    ]
+
+
+def _toml_key(key: str) -> str:
+    return tomli_w.dumps({key: 0}).split(" = ")[0]
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, list):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
+    return tomli_w.dumps({"v": value}).split(" = ", 1)[1].strip()
