@@ -127,7 +127,7 @@ def test_exact_methods_agree_on_random_systems(seed):
     model = random_system(rng, 6)
     loads = WhiteLoads(random_psd(rng, 6, 3))
     omega = np.linspace(0, 12, 41)
-    results = {m: bending_response(model, loads, omega=omega, method=m) for m in EXACT}
+    results = {m: bending_response(model, loads, omega=omega, method=m, csd=True) for m in EXACT}
     ref = results["admittance"]
     scale = np.abs(ref.deflection_csd).max().item()
     for method in EXACT[1:]:
@@ -148,7 +148,9 @@ def test_exact_methods_agree_on_random_systems(seed):
 def test_exact_methods_agree_on_the_blade(blade_model):
     loads = GustLoads(blade_model, GUST, "exponential", scale_length=2.0)
     omega = np.array([5.0, 31.0, 90.0, 400.0])
-    results = {m: bending_response(blade_model, loads, omega=omega, method=m) for m in EXACT}
+    results = {
+        m: bending_response(blade_model, loads, omega=omega, method=m, csd=True) for m in EXACT
+    }
     ref = results["admittance"]
     for method in EXACT[1:]:
         out = results[method]
@@ -164,8 +166,8 @@ def test_uncoupled_modes_exact_for_proportional_damping():
     model = random_system(rng, 5, proportional=True)
     loads = WhiteLoads(random_psd(rng, 5, 2))
     omega = np.linspace(0, 20, 31)
-    exact = bending_response(model, loads, omega=omega)
-    approx = bending_response(model, loads, omega=omega, method="real-modes-uncoupled")
+    exact = bending_response(model, loads, omega=omega, csd=True)
+    approx = bending_response(model, loads, omega=omega, method="real-modes-uncoupled", csd=True)
     # eq. 4.3.13: A^T c A is diagonal, so neglecting it changes nothing (round-off)
     scale = np.abs(exact.deflection_csd).max().item()
     assert np.abs(approx.deflection_csd - exact.deflection_csd).max().item() < 1e-10 * scale
@@ -193,8 +195,8 @@ def test_mode_truncation_converges(blade_model):
         out = bending_response(blade_model, loads, method="real-modes", modes=n, spectra=False)
         errors.append(np.abs(out.rms_moment / exact.rms_moment - 1).max().item())
     assert errors[0] > errors[1] > 0
-    # all 10 modes: exact; both routes on the same quadrature grid, so only the
-    # round-off of the modal sandwich remains (measured 1e-13 hinged, 1e-12 cantilever)
+    # all 10 modes: exact; both by the Lyapunov equation in the same real modes, so only
+    # round-off remains
     assert errors[2] < 1e-10
     full_complex = bending_response(
         blade_model, loads, method="complex-modes", modes=10, spectra=False
@@ -217,7 +219,7 @@ def test_output_matrices_hermitian_psd(m, rank, seed, method):
     model = random_system(rng, m)
     loads = WhiteLoads(random_psd(rng, m, rank))
     omega = np.geomspace(1e-2, 1e2, 16)
-    out = bending_response(model, loads, omega=omega, method=method)
+    out = bending_response(model, loads, omega=omega, method=method, csd=True)
     S = out.deflection_csd.values
     scale = np.abs(S).max()
     assert np.abs(S - np.conj(np.swapaxes(S, 1, 2))).max() <= 1e-12 * scale
@@ -248,7 +250,8 @@ def test_lyapunov_agrees_with_integrated_spectra(blade_model, spectrum, correlat
     scale = None if correlation == "full" else 1.5
     loads = GustLoads(blade_model, spectrum, correlation, scale_length=scale)
     exact = bending_rms(blade_model, loads)
-    integrated = bending_response(blade_model, loads, spectra=False)
+    integrated = bending_response(blade_model, loads, spectra=False, mean_square="quadrature")
+    assert integrated.attrs["route"] == "quadrature"
     # quadrature designed for GRID_RTOL = 1e-9; Lyapunov is exact to round-off
     for name in (
         "rms_deflection",
@@ -282,7 +285,7 @@ def test_lyapunov_refuses_loads_without_a_finite_filter(blade_model):
 def test_result_dataset_shape_and_attrs(blade_model):
     loads = GustLoads(blade_model, GUST, "full")
     omega = np.linspace(0, 100, 11)
-    out = bending_response(blade_model, loads, omega=omega)
+    out = bending_response(blade_model, loads, omega=omega, csd=True)
     m = blade_model.elements
     assert out.deflection_csd.dims == ("omega", "station", "station2")
     assert out.deflection_csd.shape == (11, m, m)

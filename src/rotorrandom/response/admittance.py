@@ -59,6 +59,11 @@ def solve_sandwich(Z: np.ndarray, csd: np.ndarray) -> np.ndarray:
     return np.swapaxes(np.linalg.solve(Z, np.swapaxes(A, 1, 2)), 1, 2)
 
 
+def _output_admittance(T: np.ndarray, H: np.ndarray, m: int) -> np.ndarray:
+    """``T H`` (``H`` itself for the identity, without a matmul)."""
+    return H if T.shape == (m, m) and np.array_equal(T, np.eye(m)) else T @ H
+
+
 class Admittance:
     """Response by the general admittance matrix, eqs. 4.2.2 and 4.2.5.
 
@@ -97,14 +102,31 @@ class Admittance:
         sensitive to the high modes) accurate: ``T (H* S^f H^T) T^T`` loses about
         ``cond(k) eps`` relative to the largest deflection spectrum.
         """
+        S_f, admittances = self.output_factors(force_csd, omega, outputs)
+        return [np.conj(G) @ S_f @ np.swapaxes(G, 1, 2) for G in admittances]
+
+    def output_factors(
+        self, force_csd: np.ndarray, omega: np.ndarray, outputs: list[np.ndarray]
+    ) -> tuple[np.ndarray, list[np.ndarray]]:
+        """``(S^f, [T H, ...])`` with ``S^o = conj(T H) S^f (T H)^T``: the parts of
+        :meth:`output_csd`, for diagonals or sub-matrices without the whole."""
+        H = np.linalg.inv(dynamic_stiffness(self.mass, self.damping, self.stiffness, omega))
+        m = H.shape[1]
+        return force_csd, [_output_admittance(T, H, m) for T in outputs]
+
+    def output_admittances_factored(
+        self, factor: np.ndarray, omega: np.ndarray, outputs: list[np.ndarray]
+    ) -> list[np.ndarray]:
+        """``T Z^-1 G`` (n, J, r) for each ``T``: ``S^o = psd conj(T Y) (T Y)^T``.
+
+        ``Y = Z^-1 G`` by one batched solve with the ``r`` columns of the force factor
+        ``G`` as right-hand sides (see :meth:`output_csd_factored`).
+        """
         Z = dynamic_stiffness(self.mass, self.damping, self.stiffness, omega)
-        H = np.linalg.inv(Z)
+        G = np.asarray(factor, dtype=complex)
+        Y = np.linalg.solve(Z, np.broadcast_to(G, (Z.shape[0], *G.shape)))
         m = Z.shape[1]
-        result = []
-        for T in outputs:
-            G = H if T.shape == (m, m) and np.array_equal(T, np.eye(m)) else T @ H
-            result.append(np.conj(G) @ force_csd @ np.swapaxes(G, 1, 2))
-        return result
+        return [_output_admittance(T, Y, m) for T in outputs]
 
     def output_csd_factored(
         self, factor: np.ndarray, psd: np.ndarray, omega: np.ndarray, outputs: list[np.ndarray]
@@ -116,11 +138,7 @@ class Admittance:
         frequency instead of ``27 m^3`` for a general ``S^f`` (9x fewer for a gust
         uniform over the span, ``r = 1``). Same result as :meth:`output_csd`.
         """
-        Z = dynamic_stiffness(self.mass, self.damping, self.stiffness, omega)
-        G = np.asarray(factor, dtype=complex)
-        Y = np.linalg.solve(Z, np.broadcast_to(G, (Z.shape[0], *G.shape)))
-        result = []
-        for T in outputs:
-            TY = T @ Y
-            result.append(psd[:, None, None] * (np.conj(TY) @ np.swapaxes(TY, 1, 2)))
-        return result
+        return [
+            psd[:, None, None] * (np.conj(TY) @ np.swapaxes(TY, 1, 2))
+            for TY in self.output_admittances_factored(factor, omega, outputs)
+        ]

@@ -39,12 +39,12 @@ from rotorrandom.errors import InputError
 from rotorrandom.response.core import (
     _chunks,
     _force_csd,
-    _output_matrices,
     accumulate_covariance,
     default_grid,
     make_solver,
 )
 from rotorrandom.response.modal import check_mode_count
+from rotorrandom.response.statistics import output_matrices
 from rotorrandom.units import DIMENSIONLESS, radius_attrs
 
 __all__ = ["APPROXIMATIONS", "approximation_errors", "approximation_study", "lock_number"]
@@ -152,7 +152,7 @@ def approximation_errors(model: Any, loads: Any, max_modes: int | None = None) -
     cases = {name: (method, fh, mh, None) for name, (method, fh, mh) in APPROXIMATIONS.items()}
     for n in range(1, n_trunc + 1):
         cases[f"{n} modes"] = ("real-modes", None, None, n)
-    outputs = _output_matrices(model)
+    outputs = output_matrices(model)
     matrices = [np.eye(m), *outputs.values()]
     omega, weights = default_grid(model, loads)
     exact, _, _ = accumulate_covariance(

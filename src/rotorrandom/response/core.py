@@ -1,18 +1,32 @@
 """``bending_response``: one call, interchangeable methods, one result shape.
 
-The mean squares come from the quadrature grid of :mod:`rotorrandom.response.grid`,
-processed in chunks of frequencies and accumulated (only ``m x m`` accumulators are
-held), whatever output frequencies ``omega`` are asked for the spectra.
+Mean squares (covariances, RMS, crossing rates) come from one of two routes, recorded
+in the result's ``route`` attribute with the words of
+:data:`rotorrandom.options.SolutionRoute`:
+
+- ``"periodic-lyapunov"`` (when the loads have a finite shaping filter): the exact
+  stationary covariance of blade plus gust filters by one Lyapunov equation
+  (:func:`rotorrandom.response.rms.output_covariances`), written in the real modes
+  the method keeps (all of them for the exact methods, ``N`` for a truncation, the
+  diagonal modal damping for ``"real-modes-uncoupled"``);
+- ``"quadrature"`` (otherwise, or when asked): the quadrature grid of
+  :mod:`rotorrandom.response.grid`, processed in chunks of frequencies and
+  accumulated (only ``m x m`` accumulators are held).
+
+Spectra on the output frequencies ``omega`` are computed in chunks too: the PSDs
+(diagonals) always, the cross-spectral matrices only when asked, for all stations or
+for chosen ones, so memory stays ``O(n m)`` unless whole matrices are asked for.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
 
+from rotorrandom.blade.definition import STATION
 from rotorrandom.errors import InputError, UnstableSystemError
 from rotorrandom.loads import check_cross_spectral_matrix
 from rotorrandom.options import BendingMethod, check_option
@@ -20,10 +34,24 @@ from rotorrandom.quantities import Quantity
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.grid import GRID_RTOL, frequency_grid
 from rotorrandom.response.modal import ComplexModes, RealModes, RealModesUncoupled
-from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power, radius_attrs, rate
+from rotorrandom.response.rms import output_covariances
+from rotorrandom.response.statistics import (
+    OUTPUT_UNITS,
+    add_statistics,
+    check_levels,
+    check_model,
+    crossing_rate_unit,
+    empty_result,
+    output_matrices,
+)
+from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power
 from rotorrandom.units import spectrum_attrs as _spectrum_attrs
 
-__all__ = ["METHODS", "OMEGA_MAX_PER_REV", "bending_response", "default_grid"]
+__all__ = ["METHODS", "OMEGA_MAX_PER_REV", "MeanSquareRoute", "bending_response", "default_grid"]
+
+#: The routes ``bending_response(mean_square=...)`` can be asked for: the words of
+#: :data:`rotorrandom.options.SolutionRoute` that apply to a constant system.
+MeanSquareRoute = Literal["periodic-lyapunov", "quadrature"]  # TODO(options)
 
 #: The solver class of each word of :data:`rotorrandom.options.BendingMethod`, by its
 #: ``name`` (``tests/test_studies_bending.py`` checks that the two hold the same words).
@@ -50,20 +78,6 @@ def make_solver(model: Any, method: str, modes: int | None = None) -> Any:
             f"modes = {modes!r}: mode truncation applies to the modal methods, not 'admittance'"
         )
     return METHODS[method](model, modes)
-
-
-def _check_model(model: Any) -> int:
-    try:
-        m = np.asarray(model.mass).shape[0]
-    except AttributeError as exc:
-        raise InputError(
-            f"model = {model!r}: needs the ElementModel attributes mass, damping, stiffness"
-        ) from exc
-    for name in ("mass", "damping", "stiffness"):
-        shape = np.shape(getattr(model, name))
-        if shape != (m, m):
-            raise InputError(f"model.{name} has shape {shape}; expected ({m}, {m})")
-    return m
 
 
 def check_stable(model: Any) -> None:
@@ -113,35 +127,6 @@ def default_grid(model: Any, loads: Any, modes: int | None = None) -> tuple[np.n
     real = RealModes(model, modes)
     breaks = getattr(loads, "characteristic_frequencies", lambda: np.array([]))()
     return frequency_grid(real.natural_frequencies, real.damping_ratios, breaks)
-
-
-def _output_matrices(model: Any) -> dict[str, np.ndarray]:
-    out = {}
-    moment = getattr(model, "moment_matrix", None)
-    if moment is not None:
-        out["moment"] = np.asarray(moment, dtype=float)
-    stress = getattr(model, "stress_matrix", None)
-    if stress is not None:
-        out["stress"] = np.asarray(stress, dtype=float)
-    return out
-
-
-def empty_result(
-    model: Any, m: int, outputs: dict[str, np.ndarray], levels: np.ndarray
-) -> xr.Dataset:
-    """The result Dataset's coordinates: ``station(2)`` (element midpoints), ``joint(2)``
-    when the model has moment or stress matrices, and ``level``."""
-    positions = np.asarray(getattr(model, "positions", np.arange(m)), dtype=float)
-    radius = radius_attrs(getattr(model, "frequency_unit", "rad/s"))
-    coords: dict[str, Any] = {"station": ("station", positions, radius),
-                              "station2": ("station2", positions.copy(), radius)}
-    if outputs:
-        J = next(iter(outputs.values())).shape[0]
-        joints = getattr(model, "joint_positions", None)
-        jp = np.asarray(joints if joints is not None else np.arange(J), dtype=float)
-        coords.update(joint=("joint", jp, radius), joint2=("joint2", jp.copy(), radius))
-    coords["level"] = ("level", levels, {"units": DIMENSIONLESS, "long_name": "level / rms"})
-    return xr.Dataset(coords=coords)
 
 
 def _force_csd(loads: Any, omega: np.ndarray, m: int) -> np.ndarray:
@@ -220,73 +205,121 @@ def accumulate_covariance(
     return [0.5 * (r + r.T) for r in r0], [0.5 * (r + r.T) for r in r2], modal
 
 
-#: UDUNITS unit of each response output of the SI blade.
-_OUTPUT_UNITS = {"deflection": "m", "moment": "N m", "stress": "Pa"}
+def output_spectra(
+    solver: Any,
+    loads: Any,
+    omega: np.ndarray,
+    outputs: list[np.ndarray],
+    rows: list[np.ndarray | None],
+) -> tuple[list[np.ndarray], list[np.ndarray | None]]:
+    """PSDs of each output ``o = T y`` and, where asked, its cross-spectral sub-matrix.
 
+    Processed in chunks of frequencies (:data:`CHUNK_ENTRIES`); per chunk only the
+    output admittances (``T H``, or ``T Z^-1 G`` for a low-rank force factor) are
+    held, and the diagonal of ``conj(T H) S^f (T H)^T`` is formed without the matrix.
 
-def crossing_rate_unit(frequency_unit: str) -> str:
-    """Unit of the Rice crossing rates: per second for rad/s, else per radian of azimuth.
+    Parameters
+    ----------
+    solver : Admittance, RealModes, RealModesUncoupled or ComplexModes
+    loads : GustLoads or TabulatedLoads
+    omega : ndarray, shape (n,)
+        Output frequencies.
+    outputs : list of ndarray
+        Output matrices ``T``, shape (J, m).
+    rows : list of (ndarray of int or None)
+        For each output, the rows (stations or joints) whose cross-spectral matrix is
+        wanted, or None for PSDs only.
 
-    With time in azimuth (Omega = 1) the rates are crossings per radian, as
-    :mod:`rotorrandom.spectra` and :mod:`rotorrandom.simulation` give them (times
-    ``2 pi`` for crossings per revolution).
+    Returns
+    -------
+    psd : list of ndarray, (n, J), real
+        Two-sided PSDs ``S^o_jj``.
+    csd : list of (ndarray or None), (n, k, k), complex
+        ``S^o`` restricted to ``rows`` (Hermitian, ``S_jk = E[O_j* O_k]``).
     """
-    return rate(frequency_unit)
+    n, m = omega.size, outputs[0].shape[1]
+    psd = [np.empty((n, T.shape[0])) for T in outputs]
+    csd = [None if r is None else np.empty((n, r.size, r.size), complex) for r in rows]
+    factor = _factor(solver, loads, None, None)
+    for sl in _chunks(n, m):
+        w = omega[sl]
+        if factor is not None:
+            s = loads.gust_psd(w)
+            gains = solver.output_admittances_factored(factor, w, outputs)
+            for i, TY in enumerate(gains):
+                psd[i][sl] = s[:, None] * np.sum(TY.real**2 + TY.imag**2, axis=2)
+                if rows[i] is not None:
+                    Y = TY[:, rows[i]]
+                    sub = s[:, None, None] * (np.conj(Y) @ np.swapaxes(Y, 1, 2))
+                    csd[i][sl] = 0.5 * (sub + np.conj(np.swapaxes(sub, 1, 2)))
+            continue
+        inner, gains = solver.output_factors(_force_csd(loads, w, m), w, outputs)
+        for i, G in enumerate(gains):
+            A = np.conj(G) @ inner  # (n, J, k): S^o = A G^T
+            psd[i][sl] = np.sum(A * G, axis=-1).real
+            if rows[i] is not None:
+                sub = A[:, rows[i]] @ np.swapaxes(G[..., rows[i], :], -1, -2)
+                csd[i][sl] = 0.5 * (sub + np.conj(np.swapaxes(sub, 1, 2)))
+    return psd, csd
 
 
-def _check_levels(levels: Any) -> np.ndarray:
-    """Crossing levels as a 1-D float array (InputError naming the value otherwise)."""
+def _realization(solver: Any, model: Any, m: int) -> RealModes | None:
+    """The real modes whose blade-plus-filter Lyapunov equation is the method's model.
+
+    The method's own modes for the real-mode methods (truncated, uncoupled); all real
+    modes for the admittance and for complex modes kept in full (both exact for the
+    model); None for truncated complex modes (no real-mode realization).
+    """
+    if isinstance(solver, RealModes):
+        return solver
+    if isinstance(solver, ComplexModes) and solver.eigenvalues.size < 2 * m:
+        return None
+    return RealModes(model)
+
+
+def _has_shaping_filter(loads: Any) -> bool:
+    """Whether ``loads.input_factor()`` gives a finite rational shaping filter."""
+    get = getattr(loads, "input_factor", None)
+    if get is None:
+        return False
     try:
-        out = np.atleast_1d(np.asarray(levels, dtype=float))
-    except (TypeError, ValueError) as exc:
-        raise InputError(f"levels = {levels!r}: must be numbers (in units of the RMS)") from exc
-    if out.ndim != 1 or not np.all(np.isfinite(out)):
-        raise InputError(f"levels = {levels!r}: must be a 1-D sequence of finite numbers")
-    return out
+        get()
+    except InputError:
+        return False
+    return True
 
 
-def _rice(ms: np.ndarray, ms_rate: np.ndarray, levels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Zero and level up-crossing rates of a Gaussian process (Rice, eqs. 2.1.16-2.1.17).
+def _csd_rows(
+    model: Any, m: int, outputs: dict[str, np.ndarray], csd: bool, csd_stations: Any
+) -> tuple[list[np.ndarray | None], np.ndarray | None, np.ndarray | None]:
+    """Rows of each output whose cross-spectral matrix is wanted, and the chosen radii.
 
-    ``nu_0 = (1/2 pi) sqrt(m2/m0)`` per unit time with the two-sided moments
-    ``m_k = integral |omega|^k S d omega``, and ``nu_a = nu_0 exp(-a^2/2)`` with the
-    level ``a`` in units of the RMS value.
+    Returns the rows per output (deflection first) and the chosen station and joint
+    indices (None with ``csd=True`` or without cross-spectra).
     """
-    with np.errstate(divide="ignore", invalid="ignore"):
-        nu0 = np.where(ms > 0, np.sqrt(ms_rate / ms) / (2 * np.pi), 0.0)
-    return nu0, nu0[None, :] * np.exp(-0.5 * levels[:, None] ** 2)
-
-
-def add_statistics(
-    ds: xr.Dataset,
-    name: str,
-    dims: tuple[str, str],
-    cov: np.ndarray,
-    cov2: np.ndarray,
-    units: str,
-    levels: np.ndarray,
-    rate_unit: str,
-) -> None:
-    """Put covariance, mean square, RMS and Rice crossing rates of ``name`` into ``ds``."""
-    ms = np.clip(np.diag(cov), 0.0, None)
-    nu0, nua = _rice(ms, np.clip(np.diag(cov2), 0.0, None), levels)
-    ds[f"{name}_covariance"] = (
-        dims,
-        cov,
-        {"units": power(units, 2), "long_name": f"{name} covariance R(0), eq. 4.2.8"},
-    )
-    ds[f"mean_square_{name}"] = (dims[:1], ms, {"units": power(units, 2)})
-    ds[f"rms_{name}"] = (dims[:1], np.sqrt(ms), {"units": units})
-    ds[f"zero_crossing_rate_{name}"] = (
-        dims[:1],
-        nu0,
-        {"units": rate_unit, "long_name": "expected zero up-crossings per unit time (Rice)"},
-    )
-    ds[f"level_crossing_rate_{name}"] = (
-        ("level", dims[0]),
-        nua,
-        {"units": rate_unit, "long_name": "up-crossings of level * rms per unit time (Rice)"},
-    )
+    count = 1 + len(outputs)
+    if csd_stations is None:
+        if not csd:
+            return [None] * count, None, None
+        return [np.arange(m), *(np.arange(T.shape[0]) for T in outputs.values())], None, None
+    if csd:
+        raise InputError(
+            f"csd = True and csd_stations = {csd_stations!r}: give one (all stations, or "
+            "the chosen ones)"
+        )
+    radii = np.atleast_1d(np.asarray(
+        [STATION.check(r, name=f"csd_stations[{i}]") for i, r in enumerate(csd_stations)]
+    ))
+    if radii.size == 0:
+        raise InputError("csd_stations = []: allowed is a non-empty list of radii [m]")
+    positions = np.asarray(getattr(model, "positions", np.arange(m)), dtype=float)
+    stations = np.unique(np.argmin(np.abs(positions[None] - radii[:, None]), axis=1))
+    joints = None
+    if outputs:
+        J = next(iter(outputs.values())).shape[0]
+        jp = np.asarray(getattr(model, "joint_positions", np.arange(J)), dtype=float)
+        joints = np.unique(np.argmin(np.abs(jp[None] - radii[:, None]), axis=1))
+    return [stations, *([joints] * len(outputs))], stations, joints
 
 
 def bending_response(
@@ -297,6 +330,9 @@ def bending_response(
     modes: int | None = None,
     *,
     spectra: bool = True,
+    csd: bool = False,
+    csd_stations: Sequence[float] | None = None,
+    mean_square: MeanSquareRoute | None = None,
     levels: np.ndarray | tuple[float, ...] = (1.0, 2.0, 3.0),
 ) -> xr.Dataset:
     """Random flap-bending response of the discretised blade (Sections 4.2-4.4).
@@ -308,11 +344,11 @@ def bending_response(
         optionally ``moment_matrix``/``joint_positions`` and ``stress_matrix``.
     loads : GustLoads or TabulatedLoads
         Anything with ``cross_spectral_matrix(omega) -> (n, m, m)``
-        (``S^f_jk = E[F_j* F_k]``, eq. 4.2.4, two-sided).
+        (``S^f_jk = E[F_j* F_k]``, eq. 4.2.4, two-sided); with ``input_factor()``
+        (a finite shaping filter) the mean squares are exact by a Lyapunov equation.
     omega : array_like, optional
-        Frequencies (>= 0) at which to return the cross-spectral matrices. Default:
-        the quadrature grid. The mean squares always come from the quadrature grid
-        (relative accuracy about ``1e-9``, see :mod:`rotorrandom.response.grid`).
+        Frequencies (>= 0) of the spectra. Default: the quadrature grid of
+        :func:`default_grid` (which resolves every mode).
     method : {"admittance", "real-modes", "real-modes-uncoupled", "complex-modes"}
         ``"admittance"``: eqs. 4.2.2/4.2.5, exact for the model. ``"real-modes"``:
         undamped modes with the full modal damping (exact with all modes).
@@ -321,8 +357,23 @@ def bending_response(
     modes : int, optional
         Keep only the first ``modes`` modes (modal methods only).
     spectra : bool
-        Whether to return the cross-spectral matrices (False: RMS values only, with
-        the frequency grid processed in chunks).
+        Whether to return the PSDs ``*_psd(omega, ...)`` (False: RMS values only).
+    csd : bool
+        Also return the whole cross-spectral matrices ``deflection_csd(omega, station,
+        station2)`` and ``moment_csd``/``stress_csd(omega, joint, joint2)``:
+        ``n m^2`` complex numbers each (650 MB at m = 100, n = 4096).
+    csd_stations : sequence of float, optional
+        Radii [m]: return the cross-spectral matrices between the nearest stations
+        only, ``deflection_csd(omega, csd_station, csd_station2)`` and
+        ``moment_csd``/``stress_csd(omega, csd_joint, csd_joint2)`` over the nearest
+        joints (coordinates: their radii). Not with ``csd=True``.
+    mean_square : {"periodic-lyapunov", "quadrature"}, optional
+        Route to the covariances, RMS values and crossing rates. Default:
+        ``"periodic-lyapunov"`` (exact: blade plus gust filters in one Lyapunov
+        equation, in the modes the method keeps) when the loads have a finite
+        shaping filter and the method a real-mode realization (every method but
+        truncated complex modes), else ``"quadrature"`` (the grid of
+        :func:`default_grid`, relative accuracy about ``1e-9``).
     levels : sequence of float
         Levels, in units of each RMS value, for the level up-crossing rates.
 
@@ -334,34 +385,57 @@ def bending_response(
         ``zero_crossing_rate_deflection(station)``,
         ``level_crossing_rate_deflection(level, station)``; the same ``*_moment`` over
         ``joint`` (``R^M = [M] R^y [M]^T``) and ``*_stress`` (eq. 4.4.20) when the model
-        has them; with ``spectra``: ``deflection_csd(omega, station, station2)``,
-        ``deflection_psd(omega, station)`` and ``moment_csd``/``stress_csd`` over
-        ``(omega, joint, joint2)``. For the real-mode methods also
-        ``modal_covariance(mode, mode2)``, ``natural_frequency(mode)`` and
-        ``mode_shape(station, mode)``. Spectra attrs: ``sides="two"``,
-        ``frequency_unit``.
+        has them; with ``spectra``: ``deflection_psd(omega, station)``,
+        ``moment_psd``/``stress_psd(omega, joint)``, and the ``*_csd`` asked for. For
+        the real-mode methods also ``modal_covariance(mode, mode2)``,
+        ``natural_frequency(mode)`` and ``mode_shape(station, mode)``. Spectra attrs:
+        ``sides="two"``, ``frequency_unit``. Attributes: ``route`` (the
+        :data:`~rotorrandom.options.SolutionRoute` word of the mean squares), with
+        ``states`` (Lyapunov) or ``quadrature_points`` and ``quadrature_rtol``.
     """
-    m = _check_model(model)
+    m = check_model(model)
     check_stable(model)
     solver = make_solver(model, method, modes)
-    levels = _check_levels(levels)
+    levels = check_levels(levels)
     if omega is not None:
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         if omega.ndim != 1 or np.any(omega < 0) or not np.all(np.isfinite(omega)):
             raise InputError(
                 f"omega (shape {omega.shape}): must be a 1-D array of finite frequencies >= 0"
             )
-    grid_omega, grid_weights = default_grid(model, loads, modes if method != "admittance" else None)
-    outputs = _output_matrices(model)
+    outputs = output_matrices(model)
+    rows, chosen_stations, chosen_joints = _csd_rows(model, m, outputs, csd, csd_stations)
+    if not spectra and any(r is not None for r in rows):
+        raise InputError("spectra = False: cross-spectral matrices (csd, csd_stations) need "
+                         "spectra = True")
+    real = _realization(solver, model, m)
+    if mean_square is None:
+        route = "periodic-lyapunov" if real is not None and _has_shaping_filter(loads) else (
+            "quadrature")
+    else:
+        route = check_option("mean_square", mean_square, MeanSquareRoute)
+        if route == "periodic-lyapunov" and real is None:
+            raise InputError(
+                f"mean_square = 'periodic-lyapunov': method = {method!r} with modes = "
+                f"{modes!r} has no real-mode realization; allowed is 'quadrature'"
+            )
     matrices = [np.eye(m), *outputs.values()]
-    r0, r2, modal = accumulate_covariance(solver, loads, grid_omega, grid_weights, matrices)
+    grid_omega = None
+    if route == "periodic-lyapunov":
+        r0, r2, lyapunov_modal, states = output_covariances(model, loads, matrices, real)
+        modal = lyapunov_modal if isinstance(solver, RealModes) else None
+    else:
+        grid_omega, grid_weights = default_grid(
+            model, loads, modes if method != "admittance" else None
+        )
+        r0, r2, modal = accumulate_covariance(solver, loads, grid_omega, grid_weights, matrices)
     unit = getattr(loads, "frequency_unit", "rad/s")
     rate_unit = crossing_rate_unit(unit)
     ds = empty_result(model, m, outputs, levels)
 
     add_statistics(ds, "deflection", ("station", "station2"), r0[0], r2[0], "m", levels, rate_unit)
     for i, key in enumerate(outputs, start=1):
-        add_statistics(ds, key, ("joint", "joint2"), r0[i], r2[i], _OUTPUT_UNITS[key], levels,
+        add_statistics(ds, key, ("joint", "joint2"), r0[i], r2[i], OUTPUT_UNITS[key], levels,
                        rate_unit)
 
     if isinstance(solver, RealModes):
@@ -383,44 +457,71 @@ def bending_response(
             ds[f"mode_contribution_{key}"] = (
                 ("mode", dim),
                 (basis**2 * var).T,
-                {"units": power(_OUTPUT_UNITS[key], 2),
+                {"units": power(OUTPUT_UNITS[key], 2),
                  "long_name": f"mean-square {key} from each mode alone (Phi_jv^2 R^eta_vv)"},
             )
 
     if spectra:
-        out_omega = grid_omega if omega is None else omega
-        all_spectra = solver.output_csd(_force_csd(loads, out_omega, m), out_omega, matrices)
-        all_spectra = [0.5 * (S + np.conj(np.swapaxes(S, 1, 2))) for S in all_spectra]
-        S_y = all_spectra[0]
-        ds = ds.assign_coords(omega=("omega", out_omega, frequency_attrs(unit)))
-        ds["deflection_csd"] = (
-            ("omega", "station", "station2"),
-            S_y,
-            {**_spectrum_attrs("m", unit), "convention": "S_jk = E[Y_j* Y_k], eq. 4.2.5"},
-        )
-        ds["deflection_psd"] = (
-            ("omega", "station"),
-            np.real(np.diagonal(S_y, axis1=1, axis2=2)),
-            _spectrum_attrs("m", unit),
-        )
-        for key, S_o in zip(outputs, all_spectra[1:], strict=True):
-            ds[f"{key}_csd"] = (
-                ("omega", "joint", "joint2"),
-                S_o,
-                _spectrum_attrs(_OUTPUT_UNITS[key], unit),
-            )
-            ds[f"{key}_psd"] = (
-                ("omega", "joint"),
-                np.real(np.diagonal(S_o, axis1=1, axis2=2)),
-                _spectrum_attrs(_OUTPUT_UNITS[key], unit),
-            )
+        if omega is None:
+            omega = grid_omega if grid_omega is not None else default_grid(
+                model, loads, modes if method != "admittance" else None)[0]
+        ds = _add_spectra(ds, model, solver, loads, omega, matrices, outputs, rows,
+                          chosen_stations, chosen_joints, unit)
     ds.attrs.update(
         method=method,
         modes=int(modes) if modes is not None else m,
         frequency_unit=unit,
         sides="two",
-        quadrature_points=int(grid_omega.size),
-        quadrature_rtol=GRID_RTOL,
+        route=route,
         source="Hohenemser & Gaonkar, NASA CR-114707, Sections 4.2-4.4",
     )
+    if route == "periodic-lyapunov":
+        ds.attrs["states"] = states
+    else:
+        ds.attrs.update(quadrature_points=int(grid_omega.size), quadrature_rtol=GRID_RTOL)
+    return ds
+
+
+#: Symbol of each output in the cross-spectral convention attribute.
+_SYMBOL = {"deflection": "Y", "moment": "M", "stress": "sigma"}
+
+
+def _add_spectra(
+    ds: xr.Dataset,
+    model: Any,
+    solver: Any,
+    loads: Any,
+    omega: np.ndarray,
+    matrices: list[np.ndarray],
+    outputs: dict[str, np.ndarray],
+    rows: list[np.ndarray | None],
+    chosen_stations: np.ndarray | None,
+    chosen_joints: np.ndarray | None,
+    unit: str,
+) -> xr.Dataset:
+    """``ds`` with the PSDs over ``omega`` and the cross-spectral matrices asked for."""
+    psd, csd = output_spectra(solver, loads, omega, matrices, rows)
+    ds = ds.assign_coords(omega=("omega", omega, frequency_attrs(unit)))
+    if chosen_stations is not None:
+        radius = ds["station"].attrs
+        ds = ds.assign_coords(
+            csd_station=("csd_station", ds["station"].values[chosen_stations], radius),
+            csd_station2=("csd_station2", ds["station"].values[chosen_stations], radius),
+        )
+        if chosen_joints is not None:
+            ds = ds.assign_coords(
+                csd_joint=("csd_joint", ds["joint"].values[chosen_joints], radius),
+                csd_joint2=("csd_joint2", ds["joint"].values[chosen_joints], radius),
+            )
+    prefix = "" if chosen_stations is None else "csd_"
+    for i, key in enumerate(["deflection", *outputs]):
+        dim = "station" if key == "deflection" else "joint"
+        attrs = _spectrum_attrs(OUTPUT_UNITS[key], unit)
+        ds[f"{key}_psd"] = (("omega", dim), psd[i], attrs)
+        if csd[i] is not None:
+            ds[f"{key}_csd"] = (
+                ("omega", f"{prefix}{dim}", f"{prefix}{dim}2"),
+                csd[i],
+                {**attrs, "convention": f"S_jk = E[{_SYMBOL[key]}_j* {_SYMBOL[key]}_k], eq. 4.2.5"},
+            )
     return ds

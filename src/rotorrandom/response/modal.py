@@ -93,6 +93,20 @@ class _ModalMethod:
             s_modal = modal_hook(s_modal)
         return self.outputs_from_modal(s_modal, outputs)
 
+    def output_factors(
+        self,
+        force_csd: np.ndarray,
+        omega: np.ndarray,
+        outputs: list[np.ndarray],
+        modal_hook: ModalHook = None,
+    ) -> tuple[np.ndarray, list[np.ndarray]]:
+        """``(S^modal, [T Psi, ...])`` with ``S^o = conj(T Psi) S^modal (T Psi)^T``: the
+        parts of :meth:`output_csd`, for diagonals or sub-matrices without the whole."""
+        s_modal = self.modal_deflection_csd(force_csd, omega)
+        if modal_hook is not None:
+            s_modal = modal_hook(s_modal)
+        return s_modal, [T @ self.shapes for T in outputs]
+
     def outputs_from_modal(self, modal: np.ndarray, outputs: list[np.ndarray]) -> list[np.ndarray]:
         """Physical output spectra from modal spectra (eq. 4.3.30 real modes, 4.4.17 complex
         modes; the conjugate is a no-op for the real shapes)."""
@@ -142,11 +156,19 @@ class RealModes(_ModalMethod):
             self.damping_ratios = np.diag(self.modal_damping) / (2 * self.natural_frequencies)
         self.damping_ratios = np.nan_to_num(self.damping_ratios, nan=1.0, posinf=1.0)
 
+    @property
+    def state_damping(self) -> np.ndarray:
+        """The modal damping this method keeps: ``Phi^T c Phi``, or its diagonal (uncoupled)."""
+        if self.coupled:
+            return self.modal_damping
+        return np.diag(np.diag(self.modal_damping))
+
     def balanced_state_matrix(self) -> np.ndarray:
-        """State matrix ``[[0, Lambda], [-Lambda, -Phi^T c Phi]]`` in ``[Lambda eta, eta']``."""
+        """State matrix ``[[0, Lambda], [-Lambda, -D]]`` in ``[Lambda eta, eta']``, with the
+        method's modal damping ``D`` (:attr:`state_damping`)."""
         lam = self.natural_frequencies
         n = lam.size
-        return np.block([[np.zeros((n, n)), np.diag(lam)], [-np.diag(lam), -self.modal_damping]])
+        return np.block([[np.zeros((n, n)), np.diag(lam)], [-np.diag(lam), -self.state_damping]])
 
     def _uncoupled(self, omega: np.ndarray) -> np.ndarray:
         """Eq. 4.3.16, ``1/(omega_v^2 - omega^2 + 2 i zeta_v omega_v omega)``, (n, N)."""

@@ -29,21 +29,22 @@ import scipy.linalg
 import xarray as xr
 
 from rotorrandom.errors import InputError, UnstableSystemError
-from rotorrandom.response.core import (
-    _check_levels,
-    _check_model,
-    _output_matrices,
+from rotorrandom.response.modal import RealModes
+from rotorrandom.response.statistics import (
+    OUTPUT_UNITS,
     add_statistics,
+    check_levels,
+    check_model,
     crossing_rate_unit,
     empty_result,
+    output_matrices,
 )
-from rotorrandom.response.modal import RealModes
 
-__all__ = ["augmented_system", "bending_rms"]
+__all__ = ["augmented_system", "bending_rms", "output_covariances"]
 
 
 def augmented_system(
-    model: Any, loads: Any
+    model: Any, loads: Any, modes: RealModes | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """State matrix ``A``, noise input ``B`` and deflection map of blade plus gust filters.
 
@@ -60,16 +61,21 @@ def augmented_system(
     loads : GustLoads
         Must provide ``input_factor() -> (G, ShapingFilter)`` (raises
         :class:`~rotorrandom.errors.InputError` otherwise).
+    modes : RealModes, optional
+        The real modes the blade part is written in (default: all modes of ``model``,
+        exact); ``N`` truncated modes give ``2N`` blade states, and a
+        :class:`~rotorrandom.response.modal.RealModesUncoupled` its diagonal modal
+        damping (:meth:`RealModes.balanced_state_matrix`).
 
     Returns
     -------
-    A : ndarray, (2m + r n_f, 2m + r n_f)
-    B : ndarray, (2m + r n_f, r)
-    deflection_map, velocity_map : ndarray, (m, m)
-        ``y = deflection_map @ z[:m]`` (``Phi Lambda^-1``) and
-        ``y' = velocity_map @ z[m:2m]`` (``Phi``).
+    A : ndarray, (2N + r n_f, 2N + r n_f)
+    B : ndarray, (2N + r n_f, r)
+    deflection_map, velocity_map : ndarray, (m, N)
+        ``y = deflection_map @ z[:N]`` (``Phi Lambda^-1``) and
+        ``y' = velocity_map @ z[N:2N]`` (``Phi``).
     """
-    m = _check_model(model)
+    m = check_model(model)
     factor = getattr(loads, "input_factor", None)
     if factor is None:
         raise InputError(
@@ -85,21 +91,79 @@ def augmented_system(
         np.atleast_2d(np.asarray(x, dtype=float)) for x in (filt.a, filt.b, filt.c, filt.d)
     )
     n_f = a.shape[0]
-    modes = RealModes(model)
+    modes = RealModes(model) if modes is None else modes
     lam = modes.natural_frequencies
     if np.any(lam <= 0):
         raise InputError("model.stiffness: has a zero natural frequency (rigid mode); no RMS")
+    N = lam.size
     phi_g = modes.shapes.T @ G
     eye_r = np.eye(r)
-    n = 2 * m + r * n_f
+    n = 2 * N + r * n_f
     A = np.zeros((n, n))
     B = np.zeros((n, r))
-    A[: 2 * m, : 2 * m] = modes.balanced_state_matrix()
-    A[m : 2 * m, 2 * m :] = phi_g @ np.kron(eye_r, c)
-    A[2 * m :, 2 * m :] = np.kron(eye_r, a)
-    B[m : 2 * m] = phi_g @ np.kron(eye_r, d)
-    B[2 * m :] = np.kron(eye_r, b)
+    A[: 2 * N, : 2 * N] = modes.balanced_state_matrix()
+    A[N : 2 * N, 2 * N :] = phi_g @ np.kron(eye_r, c)
+    A[2 * N :, 2 * N :] = np.kron(eye_r, a)
+    B[N : 2 * N] = phi_g @ np.kron(eye_r, d)
+    B[2 * N :] = np.kron(eye_r, b)
     return A, B, modes.shapes / lam, modes.shapes
+
+
+def output_covariances(
+    model: Any, loads: Any, outputs: list[np.ndarray], modes: RealModes | None = None
+) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, int]:
+    """Exact ``R(0)`` and rate covariances of the outputs ``o = T y`` by one Lyapunov solve.
+
+    The stationary covariance ``P`` of :func:`augmented_system` solves
+    ``A P + P A^T + B B^T = 0``; for each ``T``, ``R^o(0) = T Phi Lambda^-1 P_11
+    Lambda^-1 Phi^T T^T`` (eq. 4.2.8, 4.4.20) and ``integral omega^2 S^o d omega =
+    T Phi P_22 Phi^T T^T`` (infinite when the gust filter has feedthrough: a white
+    force part).
+
+    Parameters
+    ----------
+    model : ElementModel
+    loads : GustLoads
+        With ``input_factor()``.
+    outputs : list of ndarray
+        Output matrices ``T`` (the identity gives the deflections).
+    modes : RealModes, optional
+        See :func:`augmented_system`.
+
+    Returns
+    -------
+    cov, cov_rate : list of ndarray
+        Over ``outputs``.
+    modal : ndarray, (N, N)
+        ``E[eta eta^T] = Lambda^-1 P_11 Lambda^-1``, the modal deflection covariance.
+    states : int
+        States of the Lyapunov equation.
+    """
+    modes = RealModes(model) if modes is None else modes
+    A, B, to_y, to_v = augmented_system(model, loads, modes)
+    eig = np.linalg.eigvals(A)
+    if np.max(eig.real) >= 0:
+        worst = eig[np.argmax(eig.real)]
+        raise UnstableSystemError(
+            f"blade with gust filter is not stable: eigenvalue {worst:.6g} has real part >= 0",
+            multiplier=complex(np.exp(2 * np.pi * worst)),
+        )
+    P = scipy.linalg.solve_continuous_lyapunov(A, -B @ B.T)
+    P = 0.5 * (P + P.T)
+    _, filt = loads.input_factor()
+    # with feedthrough the force has a white part and the velocities infinite variance
+    feedthrough = bool(np.any(np.asarray(filt.d) != 0))
+    N = to_y.shape[1]
+    cov, cov_rate = [], []
+    for T in outputs:
+        by, bv = T @ to_y, T @ to_v
+        cov.append(by @ P[:N, :N] @ by.T)
+        cov_rate.append(
+            np.full_like(cov[-1], np.inf) if feedthrough else bv @ P[N : 2 * N, N : 2 * N] @ bv.T
+        )
+    lam = modes.natural_frequencies
+    modal = P[:N, :N] / np.outer(lam, lam)
+    return cov, cov_rate, 0.5 * (modal + modal.T), int(A.shape[0])
 
 
 def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3.0)) -> xr.Dataset:
@@ -130,36 +194,22 @@ def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3
     UnstableSystemError
         When the blade-plus-filter system is not asymptotically stable.
     """
-    m = _check_model(model)
-    A, B, to_y, to_v = augmented_system(model, loads)
-    eig = np.linalg.eigvals(A)
-    if np.max(eig.real) >= 0:
-        worst = eig[np.argmax(eig.real)]
-        raise UnstableSystemError(
-            f"blade with gust filter is not stable: eigenvalue {worst:.6g} has real part >= 0",
-            multiplier=complex(np.exp(2 * np.pi * worst)),
-        )
-    P = scipy.linalg.solve_continuous_lyapunov(A, -B @ B.T)
-    P = 0.5 * (P + P.T)
-    _, filt = loads.input_factor()
-    # with feedthrough the force has a white part and the velocities infinite variance
-    feedthrough = bool(np.any(np.asarray(filt.d) != 0))
-    levels_arr = _check_levels(levels)
+    m = check_model(model)
+    levels_arr = check_levels(levels)
+    outputs = output_matrices(model)
+    cov, cov_rate, _, states = output_covariances(model, loads, [np.eye(m), *outputs.values()])
     unit = getattr(loads, "frequency_unit", "rad/s")
     rate_unit = crossing_rate_unit(unit)
-    outputs = _output_matrices(model)
     ds = empty_result(model, m, outputs, levels_arr)
-    for key, T in {"deflection": np.eye(m), **outputs}.items():
-        by, bv = T @ to_y, T @ to_v
-        cov = by @ P[:m, :m] @ by.T
-        cov2 = np.full_like(cov, np.inf) if feedthrough else bv @ P[m : 2 * m, m : 2 * m] @ bv.T
-        units = {"deflection": "m", "moment": "N m"}.get(key, "Pa")
+    for i, key in enumerate(["deflection", *outputs]):
         dims = ("station", "station2") if key == "deflection" else ("joint", "joint2")
-        add_statistics(ds, key, dims, cov, cov2, units, levels_arr, rate_unit)
+        add_statistics(ds, key, dims, cov[i], cov_rate[i], OUTPUT_UNITS[key], levels_arr,
+                       rate_unit)
     ds.attrs.update(
         method="periodic-lyapunov",  # options.SolutionRoute: the constant-system case
+        route="periodic-lyapunov",
         frequency_unit=unit,
-        states=int(A.shape[0]),
+        states=states,
         source="scipy.linalg.solve_continuous_lyapunov on blade + gust filter",
     )
     return ds
