@@ -418,3 +418,136 @@ def test_undamped_blade_has_no_stationary_response():
     table = TabulatedLoads([0.0, 100.0], np.stack([np.eye(4), np.eye(4)]))
     with pytest.raises(UnstableSystemError, match="not asymptotically stable"):
         bending_response(model, table)
+
+
+# ------------------------------------------- mean-square routes and spectra asked for
+@pytest.mark.parametrize(("method", "modes"), [(m, None) for m in ALL] + [("real-modes", 3)])
+def test_covariance_and_quadrature_routes_agree(blade_model, method, modes):
+    """The exact Lyapunov covariance (default with a gust filter) against the quadrature of
+    the same method's spectra (``mean_square="quadrature"``), 10-element blade, Dryden
+    gust with exponential coherence: RMS values to 1e-8 (the grid is designed for
+    GRID_RTOL = 1e-9), zero-crossing rates to 1e-8 (ratios of two such integrals)."""
+    loads = GustLoads(blade_model, Dryden(1.5, 20.0, 5.0), "exponential", scale_length=1.5)
+    exact = bending_response(blade_model, loads, method=method, modes=modes, spectra=False)
+    quad = bending_response(
+        blade_model, loads, method=method, modes=modes, spectra=False, mean_square="quadrature"
+    )
+    assert exact.attrs["route"] == "periodic-lyapunov"
+    assert quad.attrs["route"] == "quadrature"
+    for key in ("deflection", "moment", "stress"):
+        a, b = quad[f"rms_{key}"].values, exact[f"rms_{key}"].values
+        keep = b > 0  # the hinge moment of a hinged blade is zero
+        np.testing.assert_allclose(a[keep], b[keep], rtol=1e-8, err_msg=key)
+        a, b = quad[f"zero_crossing_rate_{key}"].values, exact[f"zero_crossing_rate_{key}"].values
+        np.testing.assert_allclose(a[keep], b[keep], rtol=1e-8, err_msg=key)
+    if "modal_covariance" in exact:
+        scale = np.abs(exact.modal_covariance).max().item()
+        assert np.abs(quad.modal_covariance - exact.modal_covariance).max() < 1e-8 * scale
+
+
+def test_covariance_route_of_the_exact_methods_is_bending_rms(blade_model):
+    loads = GustLoads(blade_model, GUST, "full")
+    exact = bending_rms(blade_model, loads)
+    for method in EXACT:
+        out = bending_response(blade_model, loads, method=method, spectra=False)
+        for key in ("deflection", "moment", "stress"):
+            np.testing.assert_allclose(out[f"rms_{key}"], exact[f"rms_{key}"], rtol=1e-12)
+
+
+def test_route_attrs_and_refusals(blade_model):
+    loads = GustLoads(blade_model, GUST, "full")
+    out = bending_response(blade_model, loads, spectra=False)
+    assert out.attrs["route"] == "periodic-lyapunov"
+    assert out.attrs["states"] == 2 * blade_model.elements + 1  # blade + first-order filter
+    assert "quadrature_points" not in out.attrs
+    truncated = bending_response(blade_model, loads, method="complex-modes", modes=3,
+                                 spectra=False)
+    assert truncated.attrs["route"] == "quadrature"  # no real-mode realization
+    assert truncated.attrs["quadrature_points"] > 0
+    white = WhiteLoads(np.eye(blade_model.elements))
+    assert bending_response(blade_model, white, spectra=False).attrs["route"] == "quadrature"
+    coherent = GustLoads(blade_model, GUST, "von-karman", scale_length=2.0, convection_speed=8.0)
+    assert bending_response(blade_model, coherent, spectra=False).attrs["route"] == "quadrature"
+    with pytest.raises(InputError, match="no rational input factor"):
+        bending_response(blade_model, white, spectra=False, mean_square="periodic-lyapunov")
+    with pytest.raises(InputError, match="has no real-mode realization"):
+        bending_response(blade_model, loads, method="complex-modes", modes=3,
+                         mean_square="periodic-lyapunov")
+    with pytest.raises(InputError, match=r"mean_square = 'lyapunov'.*quadrature"):
+        bending_response(blade_model, loads, mean_square="lyapunov")
+
+
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize("kind", ["rank-1 factor", "exponential", "general"])
+def test_psds_are_the_diagonals_of_the_cross_spectral_matrices(blade_model, method, kind):
+    m = blade_model.elements
+    if kind == "general":
+        loads = WhiteLoads(random_psd(np.random.default_rng(3), m, 4))
+    else:
+        correlation = "full" if kind == "rank-1 factor" else "exponential"
+        loads = GustLoads(blade_model, GUST, correlation, scale_length=None if
+                          correlation == "full" else 0.3)
+    omega = np.array([0.0, 5.0, 31.0, 90.0, 400.0])
+    psd_only = bending_response(blade_model, loads, omega=omega, method=method)
+    assert not any(str(v).endswith("_csd") for v in psd_only.data_vars)
+    full = bending_response(blade_model, loads, omega=omega, method=method, csd=True)
+    for key, dim in (("deflection", "station"), ("moment", "joint"), ("stress", "joint")):
+        S = full[f"{key}_csd"]
+        assert S.dims == ("omega", dim, f"{dim}2")
+        diagonal = np.real(np.diagonal(S.values, axis1=1, axis2=2))
+        scale = np.abs(diagonal).max()
+        np.testing.assert_allclose(full[f"{key}_psd"], diagonal, rtol=1e-12, atol=1e-14 * scale)
+        np.testing.assert_allclose(psd_only[f"{key}_psd"], full[f"{key}_psd"], rtol=1e-14)
+
+
+def test_csd_stations_give_the_sub_matrix(blade_model):
+    loads = GustLoads(blade_model, GUST, "exponential", scale_length=2.0)
+    omega = np.linspace(0.0, 300.0, 7)
+    full = bending_response(blade_model, loads, omega=omega, csd=True)
+    radii = [float(blade_model.positions[0]) + 0.01, float(blade_model.positions[-1]), 3.0, 3.0]
+    sub = bending_response(blade_model, loads, omega=omega, csd_stations=radii)
+    stations = np.unique([np.argmin(np.abs(blade_model.positions - r)) for r in radii])
+    joints = np.unique([np.argmin(np.abs(blade_model.joint_positions - r)) for r in radii])
+    assert sub.deflection_csd.dims == ("omega", "csd_station", "csd_station2")
+    assert sub.moment_csd.dims == ("omega", "csd_joint", "csd_joint2")
+    np.testing.assert_array_equal(sub.csd_station, blade_model.positions[stations])
+    np.testing.assert_array_equal(sub.csd_joint, blade_model.joint_positions[joints])
+    for key, rows in (("deflection", stations), ("moment", joints), ("stress", joints)):
+        expected = full[f"{key}_csd"].values[:, rows][:, :, rows]
+        scale = np.abs(expected).max()
+        assert np.abs(sub[f"{key}_csd"].values - expected).max() <= 1e-13 * scale, key
+    with pytest.raises(InputError, match="give one"):
+        bending_response(blade_model, loads, omega=omega, csd=True, csd_stations=[1.0])
+    with pytest.raises(InputError, match="spectra = False"):
+        bending_response(blade_model, loads, spectra=False, csd=True)
+    with pytest.raises(InputError, match=r"csd_stations\[0\]"):
+        bending_response(blade_model, loads, omega=omega, csd_stations=[-1.0])
+
+
+@pytest.mark.parametrize("root", ["hinged", "cantilever"])
+def test_schur_route_of_the_low_rank_admittance_equals_the_lu_of_z(root):
+    """At 24 elements a rank-1 force factor takes the Schur route (Laub 1981, see
+    rotorrandom.response.admittance); against the batched LU of Z(omega) and the
+    complex modes (each exact for the model; round-off ~ eps cond(k))."""
+    from rotorrandom.response.admittance import SCHUR_RANK_RATIO, Admittance
+
+    model = Blade.uniform(
+        5.0, 8.0, 2e4, rotor_speed=30.0, root=root, hub_radius=0.3, chord=0.35,
+        section_modulus=2e-5,
+    ).discretize(24)
+    assert SCHUR_RANK_RATIO <= 24
+    loads = GustLoads(model, GUST, "full")
+    solver = Admittance(model)
+    assert solver.schur_form is not None
+    omega = np.array([0.0, 20.0, 31.0, 95.0, 300.0, 3000.0])
+    outputs = [np.eye(24), model.moment_matrix]
+    general = solver.output_csd(loads.cross_spectral_matrix(omega), omega, outputs)
+    factored = solver.output_csd_factored(loads.force_factor(), loads.gust_psd(omega), omega,
+                                          outputs)
+    # measured 1.3e-9 (hinged) and 3e-10 (cantilever); 1e-8 is the requirement on
+    # exact methods (test_exact_methods_agree_on_random_systems)
+    for a, b in zip(general, factored, strict=True):
+        assert np.abs(a - b).max() < 1e-8 * np.abs(a).max()
+    psd = bending_response(model, loads, omega=omega).moment_psd
+    modal = bending_response(model, loads, omega=omega, method="complex-modes").moment_psd
+    assert np.abs(psd - modal).max() < 1e-8 * np.abs(modal).max()  # measured 6e-10

@@ -48,7 +48,8 @@ def command(
     attrs = study.attrs
     second = "stress" if "rms_stress" in study else "moment"
     click.echo(
-        f"{attrs['blade']}: {attrs['elements']} elements, method {attrs['method']}, gust "
+        f"{attrs['blade']}: {attrs['elements']} elements, method {attrs['method']} (mean "
+        f"squares by {attrs['route']}), gust "
         f"{attrs['gust_spectrum']} sigma = {attrs['gust_sigma']:g} m/s, correlation "
         f"{attrs['correlation']}"
     )

@@ -37,7 +37,7 @@ def rms_along_blade(result: xr.Dataset, lyapunov: xr.Dataset | None = None) -> F
         result["station"],
         result["rms_deflection"],
         marker=".",
-        label=f"{result.attrs.get('method', '')} (quadrature)",
+        label=f"{result.attrs.get('method', '')} ({result.attrs.get('route', 'quadrature')})",
     )
     ax_s.plot(result["joint"], result[f"rms_{second}"], marker=".")
     prefix = "lyapunov_rms_" if lyapunov is None else "rms_"

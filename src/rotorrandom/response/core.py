@@ -25,6 +25,7 @@ from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
+from threadpoolctl import threadpool_limits
 
 from rotorrandom.blade.definition import STATION
 from rotorrandom.errors import InputError, UnstableSystemError
@@ -241,12 +242,12 @@ def output_spectra(
     psd = [np.empty((n, T.shape[0])) for T in outputs]
     csd = [None if r is None else np.empty((n, r.size, r.size), complex) for r in rows]
     factor = _factor(solver, loads, None, None)
+    response = solver.factored_response(factor, outputs) if factor is not None else None
     for sl in _chunks(n, m):
         w = omega[sl]
-        if factor is not None:
+        if response is not None:
             s = loads.gust_psd(w)
-            gains = solver.output_admittances_factored(factor, w, outputs)
-            for i, TY in enumerate(gains):
+            for i, TY in enumerate(response(w)):
                 psd[i][sl] = s[:, None] * np.sum(TY.real**2 + TY.imag**2, axis=2)
                 if rows[i] is not None:
                     Y = TY[:, rows[i]]
@@ -393,6 +394,26 @@ def bending_response(
         :data:`~rotorrandom.options.SolutionRoute` word of the mean squares), with
         ``states`` (Lyapunov) or ``quadrature_points`` and ``quadrature_rtol``.
     """
+    # 100 x 100 solves and a 200-state Lyapunov equation gain nothing from BLAS threads
+    # and lose up to 10x beside a busy process (issue 11)
+    with threadpool_limits(limits=1, user_api="blas"):  # TODO(threads): one_blas_thread
+        return _response(model, loads, omega, method, modes, spectra, csd, csd_stations,
+                         mean_square, levels)
+
+
+def _response(
+    model: Any,
+    loads: Any,
+    omega: np.ndarray | None,
+    method: BendingMethod,
+    modes: int | None,
+    spectra: bool,
+    csd: bool,
+    csd_stations: Sequence[float] | None,
+    mean_square: MeanSquareRoute | None,
+    levels: Any,
+) -> xr.Dataset:
+    """The body of :func:`bending_response` (inside its BLAS thread limit)."""
     m = check_model(model)
     check_stable(model)
     solver = make_solver(model, method, modes)
@@ -422,7 +443,9 @@ def bending_response(
     matrices = [np.eye(m), *outputs.values()]
     grid_omega = None
     if route == "periodic-lyapunov":
-        r0, r2, lyapunov_modal, states = output_covariances(model, loads, matrices, real)
+        # check_stable tested the blade in all real modes with the full modal damping
+        same = not isinstance(solver, RealModes) or (solver.coupled and solver.shapes.shape[1] == m)
+        r0, r2, lyapunov_modal, states = output_covariances(model, loads, matrices, real, same)
         modal = lyapunov_modal if isinstance(solver, RealModes) else None
     else:
         grid_omega, grid_weights = default_grid(

@@ -110,7 +110,11 @@ def augmented_system(
 
 
 def output_covariances(
-    model: Any, loads: Any, outputs: list[np.ndarray], modes: RealModes | None = None
+    model: Any,
+    loads: Any,
+    outputs: list[np.ndarray],
+    modes: RealModes | None = None,
+    blade_checked: bool = False,
 ) -> tuple[list[np.ndarray], list[np.ndarray], np.ndarray, int]:
     """Exact ``R(0)`` and rate covariances of the outputs ``o = T y`` by one Lyapunov solve.
 
@@ -129,6 +133,9 @@ def output_covariances(
         Output matrices ``T`` (the identity gives the deflections).
     modes : RealModes, optional
         See :func:`augmented_system`.
+    blade_checked : bool
+        The blade block's stability is known (:func:`rotorrandom.response.core.check_stable`
+        of the same modes): only the gust filters' eigenvalues are checked.
 
     Returns
     -------
@@ -141,8 +148,11 @@ def output_covariances(
     """
     modes = RealModes(model) if modes is None else modes
     A, B, to_y, to_v = augmented_system(model, loads, modes)
-    eig = np.linalg.eigvals(A)
-    if np.max(eig.real) >= 0:
+    N = to_y.shape[1]
+    # A is block upper triangular (blade, filters): its eigenvalues are the blocks'
+    blocks = [A[2 * N :, 2 * N :]] if blade_checked else [A[: 2 * N, : 2 * N], A[2 * N :, 2 * N :]]
+    eig = np.concatenate([np.linalg.eigvals(b) for b in blocks if b.size] or [np.zeros(0)])
+    if eig.size and np.max(eig.real) >= 0:
         worst = eig[np.argmax(eig.real)]
         raise UnstableSystemError(
             f"blade with gust filter is not stable: eigenvalue {worst:.6g} has real part >= 0",
@@ -153,7 +163,6 @@ def output_covariances(
     _, filt = loads.input_factor()
     # with feedthrough the force has a white part and the velocities infinite variance
     feedthrough = bool(np.any(np.asarray(filt.d) != 0))
-    N = to_y.shape[1]
     cov, cov_rate = [], []
     for T in outputs:
         by, bv = T @ to_y, T @ to_v

@@ -98,16 +98,17 @@ def bending_study(
     Returns
     -------
     xarray.Dataset
-        The method's result (:func:`rotorrandom.bending_response`) without the
-        cross-spectral matrices: ``rms_*``, ``mean_square_*``, crossing rates,
-        covariances over ``station``/``joint``, ``*_psd(omega, ...)``; from the exact
-        coupled real modes ``natural_frequency(mode)``, ``mode_contribution_*(mode, ...)``
-        and ``mode_share_*(mode, ...)`` (a real-mode method's own modal covariance and
+        The method's result (:func:`rotorrandom.bending_response`, PSDs without
+        cross-spectral matrices; its ``route`` attribute): ``rms_*``,
+        ``mean_square_*``, crossing rates, covariances over ``station``/``joint``,
+        ``*_psd(omega, ...)``; from the exact coupled real modes
+        ``natural_frequency(mode)``, ``mode_contribution_*(mode, ...)`` and
+        ``mode_share_*(mode, ...)`` (a real-mode method's own modal covariance and
         shapes are kept); when the gust has a finite shaping filter the exact
         ``lyapunov_rms_*`` and the attributes ``lyapunov_check_*`` (largest relative
         RMS difference); the coordinate ``psd_station``. Attributes: ``method``,
-        ``blade``, ``elements``, ``rotor_speed``, ``gust_spectrum``, ``gust_sigma``,
-        ``correlation``.
+        ``route``, ``blade``, ``elements``, ``rotor_speed``, ``gust_spectrum``,
+        ``gust_sigma``, ``correlation``.
     """
     schema = read_blade_case(case)
     blade = schema.build().blade
@@ -128,9 +129,9 @@ def bending_study(
 
     # the exact coupled real modes give the mode contributions, under their own names;
     # a real-mode result has its own under the same names, dropped here (before one
-    # merge, MergeError); the cross-spectral matrices are not kept
+    # merge, MergeError); the result has PSDs only (no cross-spectral matrices asked)
     from_modes = ["natural_frequency", *(v for v in modal.data_vars if "contribution" in v)]
-    drop = [v for v in result.data_vars if str(v).endswith("_csd") or v in from_modes]
+    drop = [v for v in result.data_vars if v in from_modes]
     parts = [result.drop_vars(drop), modal[from_modes], _mode_shares(modal)]
     attrs = dict(result.attrs)
     if exact is not None:
