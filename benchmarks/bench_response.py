@@ -14,7 +14,7 @@ with one BLAS thread (``threadpoolctl``, the best a user could do by hand); ever
 timing twice (the machine is shared; ``uptime`` is printed). Peak memory is the
 ``ru_maxrss`` of a fresh subprocess per call (imports included, printed apart);
 with whole cross-spectral matrices asked for (``csd=True``), the memory is stated
-at 512 frequencies and computed for 4096 (``3 n m^2`` complex numbers).
+(at 4096 frequencies about 2 GB: ``3 n m^2`` complex numbers are 1875 MB).
 Also: the two mean-square routes of the public call (exact Lyapunov, the default
 here, and ``mean_square="quadrature"``), time and agreement.
 Run: ``.venv/bin/python benchmarks/bench_response.py``.
@@ -129,13 +129,14 @@ def main() -> None:
         (4096, "", "PSDs + RMS"),
         (4096, "csd_stations=[2.0, 5.0, 8.0]", "with csd_stations (3 radii)"),
         (512, "csd=True", "with csd=True (whole matrices)"),
+        (4096, "csd=True", "with csd=True (whole matrices)"),
     ):
         before, peak, nbytes = peak_memory(n, kwargs)
         print(f"  {n} frequencies, {label:32s}: peak {peak:7.0f} MB (after setup {before:5.0f}"
               f" MB; result {nbytes:6.1f} MB)")
     whole = 3 * 4096 * M * M * 16 / 2**20
-    print(f"  4096 frequencies with csd=True: the 3 matrices alone are {whole:.0f} MB "
-          "(3 n m^2 complex), not run here")
+    print(f"  (4096 frequencies with csd=True: the 3 matrices alone are {whole:.0f} MB, "
+          "3 n m^2 complex)")
 
     t_lyap, exact = timed(lambda: bending_response(model, loads, spectra=False))
     t_quad, quad = timed(
