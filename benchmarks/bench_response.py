@@ -74,26 +74,29 @@ def timed(fn, repeat: int = 2) -> tuple[list[float], object]:
 
 
 _CHILD = """
-import resource, numpy as np, sys
+import resource, sys, tracemalloc
 sys.path[:0] = {path!r}
 from bench_response import setup, axis
 from rotorrandom import bending_response
 model, loads = setup()
 omega = axis(model, {n})
 before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+tracemalloc.start()
 ds = bending_response(model, loads, omega, method="admittance", {kwargs})
-print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, ds.nbytes)
+traced = tracemalloc.get_traced_memory()[1]
+print(before, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, ds.nbytes, traced)
 """
 
 
-def peak_memory(n: int, kwargs: str = "") -> tuple[float, float, float]:
-    """(MB after imports and setup, peak MB, MB of the returned Dataset) in a subprocess."""
+def peak_memory(n: int, kwargs: str = "") -> tuple[float, float, float, float]:
+    """(MB after imports and setup, peak MB, MB of the returned Dataset, peak MB the call
+    allocated by tracemalloc) in a subprocess."""
     code = _CHILD.format(path=[os.path.dirname(os.path.abspath(__file__)), *sys.path],
                          n=n, kwargs=kwargs)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.split()
-    before, peak, nbytes = (float(x) for x in out)
-    return before / 1024, peak / 1024, nbytes / 2**20  # ru_maxrss is in KiB on Linux
+    before, peak, nbytes, traced = (float(x) for x in out)
+    return before / 1024, peak / 1024, nbytes / 2**20, traced / 2**20  # maxrss in KiB
 
 
 def fmt(times: list[float]) -> str:
@@ -131,9 +134,9 @@ def main() -> None:
         (512, "csd=True", "with csd=True (whole matrices)"),
         (4096, "csd=True", "with csd=True (whole matrices)"),
     ):
-        before, peak, nbytes = peak_memory(n, kwargs)
-        print(f"  {n} frequencies, {label:32s}: peak {peak:7.0f} MB (after setup {before:5.0f}"
-              f" MB; result {nbytes:6.1f} MB)")
+        before, peak, nbytes, traced = peak_memory(n, kwargs)
+        print(f"  {n} frequencies, {label:31s}: process peak {peak:5.0f} MB (after setup "
+              f"{before:4.0f} MB), the call's own peak {traced:6.1f} MB, result {nbytes:6.1f} MB")
     whole = 3 * 4096 * M * M * 16 / 2**20
     print(f"  (4096 frequencies with csd=True: the 3 matrices alone are {whole:.0f} MB, "
           "3 n m^2 complex)")
