@@ -50,11 +50,13 @@ from rotorrandom.flapping import TeeterRotor
 from rotorrandom.periodic import harmonic_transfer
 from rotorrandom.randomness import as_seed_sequence
 from rotorrandom.simulation import correlated_records
+from rotorrandom.threads import one_blas_thread
 from rotorrandom.units import DIMENSIONLESS, frequency_attrs, spectrum_attrs
 
 __all__ = ["rig_truth", "run_rig"]
 
 
+@one_blas_thread()
 def rig_truth(case: RigCase, omega: Any) -> xr.Dataset:
     """The input spectra the rig uses, in azimuth frequency (per rev), two-sided.
 
@@ -113,6 +115,7 @@ def _teeter_response(rotor: TeeterRotor, inputs: np.ndarray, revolutions: int, p
     return np.fft.ifft(out, axis=0).real
 
 
+@one_blas_thread()
 def run_rig(case: RigCase | None = None, rng: Any = None) -> xr.Dataset:
     """Records of the Section 5.2 minimum instrumentation from the virtual rig.
 

@@ -32,6 +32,7 @@ from rotorrandom.options import FlappingMethod, check_option
 from rotorrandom.periodic import covariance, harmonic_psd
 from rotorrandom.simulation import simulate
 from rotorrandom.spectra import Spectrum, modulated
+from rotorrandom.threads import one_blas_thread
 
 __all__ = [
     "REPORT_OMEGA_MAX",
@@ -109,6 +110,7 @@ def _dataarray(values, omega, method: str, **attrs) -> xr.DataArray:
     )
 
 
+@one_blas_thread()
 def flapping_psd(
     equation: FlappingEquation,
     alpha_spectrum,
@@ -230,6 +232,7 @@ class FlappingVariance:
         return float(np.sqrt(self.mean))
 
 
+@one_blas_thread()
 def flapping_variance(
     equation: FlappingEquation,
     alpha_spectrum,
@@ -304,6 +307,7 @@ def flapping_variance(
     return variance
 
 
+@one_blas_thread()
 def simulation_estimates(
     equation: FlappingEquation,
     alpha_spectrum,

@@ -22,6 +22,7 @@ import numpy as np
 from rotorrandom.periodic.lyapunov import step_maps
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.quantities import check_integer
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["DiscretePeriodic", "discretize", "psd_square_root"]
 
@@ -106,6 +107,7 @@ class DiscretePeriodic:
         return 2 * np.pi / self.steps_per_rev
 
 
+@one_blas_thread()
 def discretize(system: Any, steps_per_rev: int) -> DiscretePeriodic:
     """Exact discretisation for Monte Carlo simulation (contracts: ``DiscretePeriodic``).
 

@@ -26,6 +26,7 @@ from rotorrandom.periodic.propagation import (
 )
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.quantities import check_integer
+from rotorrandom.threads import one_blas_thread
 
 __all__ = [
     "characteristic_exponents",
@@ -45,6 +46,7 @@ STABILITY_MARGIN = 1e-10
 _INTERVALS = 64
 
 
+@one_blas_thread()
 def monodromy(system: Any, substeps: int | None = None) -> np.ndarray:
     """Monodromy matrix Phi(2 pi, 0) of ``x' = A(t) x``.
 

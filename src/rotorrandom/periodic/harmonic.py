@@ -39,6 +39,7 @@ from rotorrandom.periodic.cache import memo
 from rotorrandom.periodic.floquet import require_stable
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.quantities import check_integer, check_number
+from rotorrandom.threads import one_blas_thread
 from rotorrandom.units import frequency_attrs
 
 __all__ = [
@@ -101,6 +102,7 @@ def hill_matrix(system: Any, harmonics: int) -> np.ndarray:
     return block_toeplitz(system.a, harmonics) - 1j * np.diag(shifts.astype(float))
 
 
+@one_blas_thread()
 def hill_exponents(system: Any, harmonics: int) -> np.ndarray:
     """Characteristic exponents from the truncated Hill matrix (harmonic balance).
 
@@ -164,6 +166,7 @@ def _chunks(count: int, size: int):
         yield slice(lo, lo + per)
 
 
+@one_blas_thread()
 def harmonic_transfer(system: Any, nu: Any, harmonics: int) -> np.ndarray:
     """Harmonic transfer functions G_n(nu), n = -N..N, by harmonic balance.
 
@@ -304,6 +307,7 @@ def _psd_fixed(
     return rows.conj() @ weighted.reshape(omega.size, (2 * N + 1) * m, -1)
 
 
+@one_blas_thread()
 def harmonic_psd(
     system: Any,
     input_psd: Callable[[np.ndarray], Any],

@@ -36,10 +36,12 @@ from rotorrandom.periodic.propagation import (
 )
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.quantities import check_integer
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["covariance", "step_maps"]
 
 
+@one_blas_thread()
 def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, float]:
     """Transitions and noise covariances of the ``steps`` equal steps of one revolution.
 
@@ -74,6 +76,7 @@ def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, flo
     return memo(system, ("steps", steps, per), compute)
 
 
+@one_blas_thread()
 def covariance(
     system: Any,
     noise: Noise = "white",

@@ -54,6 +54,7 @@ from rotorrandom.simulation.statistics import (
     combine,
     ensemble_dataset,
 )
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["EnsembleProblem", "simulate", "simulate_block"]
 
@@ -115,6 +116,7 @@ class EnsembleProblem:
         return cls(F, L, np.asarray(discrete.output, dtype=float), prefix, root, covariance)
 
 
+@one_blas_thread()
 def simulate_block(
     problem: EnsembleProblem,
     realizations: int,
@@ -217,6 +219,7 @@ def _with_filters(system: Any, inputs: Sequence[Any]) -> Any:
     return system.series(filters)
 
 
+@one_blas_thread()
 def simulate(
     system: Any,
     inputs: Sequence[Any] | None = None,
