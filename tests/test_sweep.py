@@ -359,3 +359,40 @@ def test_sweep_command_takes_the_packaged_sweep_by_name(tmp_path):
     assert "sweep: 80 points of model 'flapping'" in result.output
     assert "holds a different sweep" in result.output
     assert list((out / "points").iterdir()) == []
+
+
+def _thread_report(dask_worker=None) -> dict:
+    """On a worker: its pools' thread limits, its thread variables and task threads
+    (``dask_worker`` is passed by ``client.run``; a task finds its worker)."""
+    from distributed import get_worker
+    from threadpoolctl import threadpool_info
+
+    return {
+        "pools": {lib["num_threads"] for lib in threadpool_info()},
+        "env": {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")},
+        "task_threads": (dask_worker or get_worker()).state.nthreads,
+    }
+
+
+def test_local_cluster_threads_times_workers_fit_the_cores(monkeypatch):
+    """The runner's LocalCluster: threads per worker x BLAS threads x workers <= cores,
+    as each worker reports it (client.run and a task), even when the user's environment
+    asks for 8 BLAS threads; this process's environment is left as it was."""
+    from rotorrandom.sweep.runner import _cores, dask_client
+
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "8")
+    before = {"OMP_NUM_THREADS": None, "OPENBLAS_NUM_THREADS": "8"}
+    workers = 2
+    expected = max(1, _cores() // workers)
+    with dask_client(workers=workers) as client:
+        by_run = client.run(_thread_report)
+        by_task = client.gather([client.submit(_thread_report, pure=False, workers=[w])
+                                 for w in by_run])
+    assert len(by_run) == workers
+    for report in [*by_run.values(), *by_task]:
+        assert report["task_threads"] == 1
+        assert report["pools"] == {expected}
+        assert report["env"] == dict.fromkeys(before, str(expected))
+        assert report["task_threads"] * max(report["pools"]) * workers <= max(_cores(), workers)
+    assert {k: os.environ.get(k) for k in before} == before

@@ -38,6 +38,7 @@ from rotorrandom.response.core import (
     empty_result,
 )
 from rotorrandom.response.modal import RealModes
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["augmented_system", "bending_rms"]
 
@@ -102,6 +103,7 @@ def augmented_system(
     return A, B, modes.shapes / lam, modes.shapes
 
 
+@one_blas_thread()
 def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3.0)) -> xr.Dataset:
     """Exact RMS flap-bending response by one Lyapunov equation (no frequency sweep).
 

@@ -7,6 +7,13 @@ default, or an existing scheduler by address. Results are gathered with
 (client) process, one atomic file per point, so after a kill the store holds
 exactly the points that finished and a rerun computes only the rest.
 
+Threads: the LocalCluster's never exceed the cores. Each worker runs one task at
+a time and its BLAS and OpenMP pools are limited to ``cores // workers`` threads
+(at least one) by a worker plugin (:class:`WorkerThreadLimits`, threadpoolctl)
+and by the thread variables of the workers' own environment; the calling
+process's environment is left as it was (dask's default would write
+``OMP_NUM_THREADS`` and friends into it before spawning the workers).
+
 Failures:
 
 - an exception inside the model is caught on the worker and stored as an
@@ -32,7 +39,8 @@ from dataclasses import dataclass
 
 import dask
 import xarray as xr
-from distributed import Client, LocalCluster, as_completed
+from distributed import Client, LocalCluster, WorkerPlugin, as_completed
+from threadpoolctl import threadpool_limits
 from tqdm.auto import tqdm
 
 from rotorrandom.errors import InputError
@@ -41,7 +49,38 @@ from rotorrandom.sweep.grid import SweepDefinition
 from rotorrandom.sweep.models import get_model, import_plugins
 from rotorrandom.sweep.store import SweepStore, error_dataset
 
-__all__ = ["SweepRun", "compute_point", "dask_client", "run_sweep"]
+__all__ = ["SweepRun", "WorkerThreadLimits", "compute_point", "dask_client", "run_sweep"]
+
+#: Thread-pool variables a worker process gets (its own environment only).
+_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _cores() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+class WorkerThreadLimits(WorkerPlugin):
+    """Limit every thread pool (BLAS, OpenMP) of each dask worker to ``threads``.
+
+    Applied by threadpoolctl when the worker starts (and when a dead worker is
+    replaced), in the worker's event-loop thread: the pools are process-wide.
+
+    Parameters
+    ----------
+    threads : int
+        Threads per pool in each worker.
+    """
+
+    def __init__(self, threads: int) -> None:
+        self.threads = check_integer("threads", threads, minimum=1)
+
+    def setup(self, worker) -> None:
+        """Set the limits in the worker process (called by distributed)."""
+        threadpool_limits(limits=self.threads)
 
 
 def compute_point(model: str, parameters: dict, imports: tuple[str, ...] = ()) -> xr.Dataset:
@@ -81,7 +120,8 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
     scheduler : str, optional
         Address of a running scheduler (``tcp://host:port``).
     workers : int
-        Worker processes of the LocalCluster (one thread each, dashboard off).
+        Worker processes of the LocalCluster (one task at a time each, dashboard
+        off), each with ``max(1, cores // workers)`` BLAS and OpenMP threads.
     retries : int
         Times a task whose worker died is rescheduled (local cluster only).
 
@@ -95,6 +135,14 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
         return
     if workers < 1:
         raise InputError(f"workers = {workers!r}: allowed is an integer >= 1 for a LocalCluster")
+    threads = max(1, _cores() // workers)
+    # dask sets its pre-spawn variables in this (the calling) process: keep the
+    # thread variables out of them; the workers get theirs through the nanny's env
+    pre_spawn = {
+        k: v
+        for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
+        if k not in _THREAD_VARIABLES
+    }
     with (
         # worker-saturation 1.0: a worker holds only the task it runs, so when it dies
         # no innocent queued task is counted as having been on it (allowed-failures)
@@ -102,6 +150,7 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
             {
                 "distributed.scheduler.allowed-failures": retries,
                 "distributed.scheduler.worker-saturation": 1.0,
+                "distributed.nanny.pre-spawn-environ": pre_spawn,
             }
         ),
         LocalCluster(
@@ -110,9 +159,11 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
             threads_per_worker=1,
             dashboard_address=None,
             host="127.0.0.1",
+            env=dict.fromkeys(_THREAD_VARIABLES, str(threads)),
         ) as cluster,
         Client(cluster) as client,
     ):
+        client.register_plugin(WorkerThreadLimits(threads), name="rotorrandom-thread-limits")
         yield client
 
 
