@@ -1,10 +1,29 @@
-"""Wall-clock timing shared by the benchmarks (best of a few single calls)."""
+"""Timing shared by the benchmarks: best of a few calls, and default vs one BLAS thread.
+
+:func:`thread_comparison` runs a whole benchmark twice in this process, at the
+user's default BLAS threads and with one thread (threadpoolctl), each beside one
+busy process that the benchmark starts itself (a bounded busy loop that stops by
+itself, and is killed when its run ends or this process exits): users run on
+shared, loaded machines, where extra BLAS threads of small-matrix work wait for
+each other (issue 11). No environment variable is set.
+"""
 
 from __future__ import annotations
 
+import atexit
+import os
+import subprocess
+import sys
 import time
 from collections.abc import Callable
 from typing import Any
+
+from threadpoolctl import threadpool_info, threadpool_limits
+
+#: Longest a busy process may run [s]; it is killed as soon as its run ends.
+BUSY_SECONDS = 900.0
+_BUSY_LOOP = "import time\nt = time.monotonic()\nwhile time.monotonic() - t < {seconds}: pass\n"
+_running: list[subprocess.Popen] = []
 
 
 def best_of(fn: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
@@ -20,3 +39,68 @@ def best_of(fn: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
 def best_time(fn: Callable[[], Any], repeat: int = 3) -> float:
     """Best wall time of ``repeat`` single calls of ``fn`` [s]."""
     return best_of(fn, repeat)[0]
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        proc.kill()
+    proc.wait()
+    if proc in _running:
+        _running.remove(proc)
+
+
+@atexit.register
+def _stop_all() -> None:
+    for proc in list(_running):
+        _stop(proc)
+
+
+def busy_process(seconds: float = BUSY_SECONDS) -> subprocess.Popen:
+    """Start one CPU-bound process that stops by itself after ``seconds``."""
+    proc = subprocess.Popen([sys.executable, "-c", _BUSY_LOOP.format(seconds=float(seconds))])
+    _running.append(proc)
+    return proc
+
+
+def _blas_threads() -> str:
+    counts = sorted({lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"})
+    return "/".join(map(str, counts)) or "none"
+
+
+def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> float:
+    """Run ``benchmark`` at the default BLAS threads, then with one; print both and the ratio.
+
+    Each run has one busy process beside it, started here. Whatever the
+    benchmark prints appears under a heading per run.
+
+    Returns
+    -------
+    float
+        Wall time with default threads / wall time with one thread.
+    """
+    import numpy  # noqa: F401  (load the BLAS libraries before asking threadpoolctl)
+    import scipy.linalg  # noqa: F401
+
+    name = name or getattr(benchmark, "__module__", "benchmark")
+    times = {}
+    for label in ("default", "one"):
+        busy = busy_process()
+        try:
+            if label == "one":
+                limits = threadpool_limits(limits=1, user_api="blas")
+            else:
+                limits = threadpool_limits(limits=None)  # no change
+            with limits:
+                print(f"--- {name}: {label} BLAS threads ({_blas_threads()}), one busy process "
+                      f"beside, load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores",
+                      flush=True)
+                t0 = time.perf_counter()
+                benchmark()
+                times[label] = time.perf_counter() - t0
+        finally:
+            _stop(busy)
+    ratio = times["default"] / times["one"]
+    print(f"=== {name}: whole benchmark with default BLAS threads {times['default']:.2f} s, "
+          f"one thread {times['one']:.2f} s, ratio default/one-thread {ratio:.2f} "
+          f"(one busy process beside each run)", flush=True)
+    return ratio

@@ -13,24 +13,20 @@
 3. The fan diagram: one batched solve over 60 rotor speeds against a loop of
    ``discretize`` + ``natural_frequencies``.
 
-Run: ``.venv/bin/python benchmarks/bench_blade.py``. BLAS threads are limited to
-one (``OPENBLAS_NUM_THREADS``, unless set): on the shared 2-core machine threaded
-OpenBLAS made a 200 x 200 eigh 50x slower.
+Run: ``.venv/bin/python benchmarks/bench_blade.py``. The whole benchmark runs twice,
+at the default BLAS threads and with one, each beside a busy process
+(``_timing.thread_comparison``): threaded OpenBLAS once made a 200 x 200 eigh 50x
+slower on the shared 2-core machine.
 """
 
 from __future__ import annotations
-
-import os
-
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import time
 
 import numpy as np
 import scipy.linalg as sla
 
-from _timing import best_time
+from _timing import best_time, thread_comparison
 from rotorrandom import Blade
 from rotorrandom.blade.modes import fan_diagram
 from rotorrandom.reference.rotating_beam import rotating_beam_frequencies
@@ -143,7 +139,11 @@ def fan() -> None:
           f"loop {1e3 * t_loop:.1f} ms (ratio {t_loop / t_batch:.1f})")
 
 
-if __name__ == "__main__":
+def main() -> None:
     time_split()
     accuracy()
     fan()
+
+
+if __name__ == "__main__":
+    thread_comparison(main, "bench_blade")

@@ -16,10 +16,6 @@ Run: ``.venv/bin/python benchmarks/bench_experiment.py``.
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
 import tempfile
 from pathlib import Path
 
@@ -27,7 +23,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.interpolate import make_interp_spline
 
-from _timing import best_of
+from _timing import best_of, thread_comparison
 
 
 def bench_rig_response() -> None:
@@ -107,7 +103,11 @@ def bench_formats() -> None:
               f"{size:6.2f} MB")
 
 
-if __name__ == "__main__":
+def main() -> None:
     bench_rig_response()
     bench_matrix()
     bench_formats()
+
+
+if __name__ == "__main__":
+    thread_comparison(main, "bench_experiment")

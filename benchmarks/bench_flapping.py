@@ -17,7 +17,7 @@ import time
 import numpy as np
 import scipy.integrate
 
-from _timing import best_time
+from _timing import best_time, thread_comparison
 from rotorrandom.flapping import FlappingEquation, flapping_psd, flapping_variance
 from rotorrandom.spectra import FirstOrder
 
@@ -77,4 +77,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_flapping")

@@ -21,7 +21,7 @@ import numpy as np
 import scipy.integrate
 
 import rotorrandom.periodic.harmonic as harmonic
-from _timing import best_of
+from _timing import best_of, thread_comparison
 from rotorrandom.periodic import (
     PeriodicSystem,
     covariance,
@@ -138,4 +138,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_periodic")

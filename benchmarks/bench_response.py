@@ -23,17 +23,11 @@ Run: ``.venv/bin/python benchmarks/bench_response.py``.
 
 from __future__ import annotations
 
-import os
-
-# One BLAS thread for every contender (and for the matmul peak): on this shared
-# 2-core VM, OpenBLAS threads on 100 x 100 problems made timings swing by 10x.
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-
 import time
 
 import numpy as np
 
-from _timing import best_time
+from _timing import best_time, thread_comparison
 from rotorrandom import Blade, GustLoads, bending_rms
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.core import accumulate_covariance, default_grid
@@ -186,4 +180,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_response")

@@ -15,19 +15,13 @@ from __future__ import annotations
 
 import argparse
 import os
-
-# Single-threaded BLAS: the products here are small (states x states), and BLAS
-# threads only contend with each other on a shared 2-core machine (dask workers
-# set the same for themselves).
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-
 import time
 import warnings
 
 import numpy as np
 import scipy.integrate
 
+from _timing import thread_comparison
 from rotorrandom.flapping import FlappingEquation
 from rotorrandom.periodic import covariance
 from rotorrandom.simulation import gaussian_record, simulate
@@ -112,4 +106,4 @@ def main() -> None:
 if __name__ == "__main__":
     with warnings.catch_warnings():
         warnings.simplefilter("default")
-        main()
+        thread_comparison(main, "bench_simulate")

@@ -13,6 +13,7 @@ import numpy as np
 import scipy.integrate
 import scipy.signal
 
+from _timing import thread_comparison
 from rotorrandom.estimation import correlation, crossing_counts
 from rotorrandom.spectra import Dryden, FirstOrder
 
@@ -88,4 +89,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_spectra")
