@@ -6,6 +6,12 @@ busy process that the benchmark starts itself (a bounded busy loop that stops by
 itself, and is killed when its run ends or this process exits): users run on
 shared, loaded machines, where extra BLAS threads of small-matrix work wait for
 each other (issue 11). No environment variable is set.
+
+Besides the whole run, the package's own timed calls are compared one by one:
+a benchmark names them with ``label=`` in :func:`best_of` / :func:`best_time`
+(or :func:`record`), and :func:`thread_comparison` prints their times in both
+runs and the ratio; unlabelled timings (the alternatives a user would otherwise
+write: solve_ivp, numpy loops) only enter the whole-run time.
 """
 
 from __future__ import annotations
@@ -24,21 +30,31 @@ from threadpoolctl import threadpool_info, threadpool_limits
 BUSY_SECONDS = 900.0
 _BUSY_LOOP = "import time\nt = time.monotonic()\nwhile time.monotonic() - t < {seconds}: pass\n"
 _running: list[subprocess.Popen] = []
+_current_run: list[str] = []  # the run of thread_comparison under way, if any
+_records: dict[str, dict[str, float]] = {}  # label -> {run: seconds}
 
 
-def best_of(fn: Callable[[], Any], repeat: int = 3) -> tuple[float, Any]:
+def record(label: str, seconds: float) -> None:
+    """Note a timing of the package's own work for :func:`thread_comparison`'s table."""
+    if _current_run:
+        _records.setdefault(label, {})[_current_run[0]] = seconds
+
+
+def best_of(fn: Callable[[], Any], repeat: int = 3, label: str | None = None) -> tuple[float, Any]:
     """Best wall time of ``repeat`` single calls of ``fn``, and the last result."""
     times, out = [], None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)
+    if label is not None:
+        record(label, min(times))
     return min(times), out
 
 
-def best_time(fn: Callable[[], Any], repeat: int = 3) -> float:
+def best_time(fn: Callable[[], Any], repeat: int = 3, label: str | None = None) -> float:
     """Best wall time of ``repeat`` single calls of ``fn`` [s]."""
-    return best_of(fn, repeat)[0]
+    return best_of(fn, repeat, label)[0]
 
 
 def _stop(proc: subprocess.Popen) -> None:
@@ -71,20 +87,23 @@ def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> 
     """Run ``benchmark`` at the default BLAS threads, then with one; print both and the ratio.
 
     Each run has one busy process beside it, started here. Whatever the
-    benchmark prints appears under a heading per run.
+    benchmark prints appears under a heading per run; then a table of the
+    labelled timings (:func:`record`) of both runs and their ratios.
 
     Returns
     -------
     float
-        Wall time with default threads / wall time with one thread.
+        Wall time of the whole run with default threads / with one thread.
     """
     import numpy  # noqa: F401  (load the BLAS libraries before asking threadpoolctl)
     import scipy.linalg  # noqa: F401
 
     name = name or getattr(benchmark, "__module__", "benchmark")
     times = {}
+    _records.clear()
     for label in ("default", "one"):
         busy = busy_process()
+        _current_run[:] = [label]
         try:
             if label == "one":
                 limits = threadpool_limits(limits=1, user_api="blas")
@@ -98,9 +117,18 @@ def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> 
                 benchmark()
                 times[label] = time.perf_counter() - t0
         finally:
+            _current_run.clear()
             _stop(busy)
+    if _records:
+        width = max(map(len, _records))
+        print(f"=== {name}: the package's timed calls, default BLAS threads vs one "
+              "(one busy process beside each run)")
+        for key, run in _records.items():
+            if len(run) == 2:
+                print(f"  {key:<{width}}  default {1e3 * run['default']:10.2f} ms  one "
+                      f"{1e3 * run['one']:10.2f} ms  ratio {run['default'] / run['one']:5.2f}")
     ratio = times["default"] / times["one"]
     print(f"=== {name}: whole benchmark with default BLAS threads {times['default']:.2f} s, "
           f"one thread {times['one']:.2f} s, ratio default/one-thread {ratio:.2f} "
-          f"(one busy process beside each run)", flush=True)
+          f"(one busy process beside each run; includes the alternatives)", flush=True)
     return ratio

@@ -74,13 +74,13 @@ def time_split(m: int = 200) -> None:
         model.normal_modes()
         model.complex_modes()
 
-    t_asm = best_time(assembly)
+    t_asm = best_time(assembly, label="assembly")
     model = assembly()
     t_stiff = best_time(lambda: type(model).stiffness.func(model))  # P^T (K_theta P), uncached
     cls = type(model)  # time the cached steps uncached, through their functions
-    t_real = best_time(lambda: cls._real_modes.func(model))
-    t_cplx = best_time(lambda: cls._complex_modes.func(model))
-    t_full = best_time(full)
+    t_real = best_time(lambda: cls._real_modes.func(model), label="real modes")
+    t_cplx = best_time(lambda: cls._complex_modes.func(model), label="complex modes")
+    t_full = best_time(full, label="model with its modes, 200 elements")
     t_svd = best_time(lambda: np.linalg.svd(model.influence))
     state = np.block([[np.zeros((m, m)), np.eye(m)],
                       [-model.stiffness / model.element_mass[:, None],
@@ -132,7 +132,8 @@ def accuracy() -> None:
 def fan() -> None:
     blade = Blade.uniform(4.6, 5.9, 2.3e4, 44.4, hub_radius=0.3)
     speeds = np.linspace(0, 66.6, 60)
-    t_batch = best_time(lambda: fan_diagram(blade, speeds, elements=40, modes=5))
+    t_batch = best_time(lambda: fan_diagram(blade, speeds, elements=40, modes=5),
+                        label="fan diagram, batched")
     t_loop = best_time(lambda: [blade.with_rotor_speed(s).discretize(40).natural_frequencies()
                               for s in speeds])
     print(f"\n3. fan diagram, 60 speeds x 40 elements: batched {1e3 * t_batch:.1f} ms, "

@@ -40,7 +40,8 @@ def bench_rig_response() -> None:
     spec[k] = rng.normal(size=(k.size, 2)) + 1j * rng.normal(size=(k.size, 2))
     spec[-k] = np.conj(spec[k])
     u = np.fft.ifft(spec, axis=0).real
-    t_fd, y_fd = best_of(lambda: _teeter_response(rotor, u, revs, psi0, 8), repeat=3)
+    t_fd, y_fd = best_of(lambda: _teeter_response(rotor, u, revs, psi0, 8), repeat=3,
+                         label="rig response (harmonic transfer + FFT)")
 
     system = rotor.to_periodic_system()
     psi = psi0 + 2 * np.pi * np.arange(2 * m + 1) / per_rev
@@ -68,7 +69,8 @@ def bench_matrix() -> None:
     eq = FlappingEquation.from_rotor(6.0, 0.3)
     w = np.arange(1, 65) * 0.0625
     nodes = np.linspace(0.0, 4.0, 33)
-    t_vec, m = best_of(lambda: response_matrix(eq, w, nodes, "harmonic"), repeat=3)
+    t_vec, m = best_of(lambda: response_matrix(eq, w, nodes, "harmonic"), repeat=3,
+                       label="identification matrix, vectorised")
 
     def loop():
         return np.stack([flapping_psd(eq, hat_basis(nodes, k), w).values
@@ -86,7 +88,7 @@ def bench_formats() -> None:
     from rotorrandom.experiment.formats import read_records, write_records
     from rotorrandom.experiment.virtual_rig import run_rig
 
-    record = run_rig(RigCase())
+    t_rig, record = best_of(lambda: run_rig(RigCase()), repeat=1, label="run_rig (synthesis)")
     with tempfile.TemporaryDirectory() as tmp:
         rows = []
         for name, kw in (("r.nc", {}), ("r.csv", {}), ("r.uff", {"binary": True}),
@@ -96,6 +98,7 @@ def bench_formats() -> None:
             t_r, _ = best_of(lambda p=path: read_records(p))
             rows.append((name, None, t_w, t_r, path.stat().st_size / 1e6))
     n = record.sizes["time"]
+    print(f"run_rig (default rig case, synthesis): {t_rig:.2f} s")
     print(f"record of {n} samples x {len(record.data_vars)} channels:")
     for name, _, t_w, t_r, size in rows:
         label = {"r.nc": "NetCDF", "r.csv": "CSV", "r.uff": "UFF58 binary", "a.uff": "UFF58 ASCII"}

@@ -17,7 +17,7 @@ import time
 import numpy as np
 import scipy.integrate
 
-from _timing import best_time, thread_comparison
+from _timing import best_of, best_time, thread_comparison
 from rotorrandom.flapping import FlappingEquation, flapping_psd, flapping_variance
 from rotorrandom.spectra import FirstOrder
 
@@ -46,8 +46,9 @@ def main() -> None:
     equation = FlappingEquation.from_rotor(4, 0.3)
     spectrum = FirstOrder(bandwidth=0.5)
     omega = np.linspace(0, 5, 4096)
-    t_psd = best_time(lambda: flapping_psd(equation, spectrum, omega, method="harmonic"))
-    t_var = best_time(lambda: flapping_variance(equation, spectrum))
+    t_psd = best_time(lambda: flapping_psd(equation, spectrum, omega, method="harmonic"),
+                      label="flapping_psd harmonic, 4096 frequencies")
+    t_var = best_time(lambda: flapping_variance(equation, spectrum), label="flapping_variance")
     exact = float(flapping_variance(equation, spectrum))
     print(f"exact PSD, 4096 frequencies (harmonic transfer): {t_psd * 1e3:8.1f} ms")
     print(f"exact variance (periodic Lyapunov):             {t_var * 1e3:8.1f} ms")
@@ -58,12 +59,15 @@ def main() -> None:
 
     system = equation.to_periodic_system().series([spectrum.shaping_filter()])
     revs = 200
-    ens = simulate(system, revolutions=revs, realizations=64, steps_per_rev=64, rng=1)
+    t_sim, ens = best_of(lambda: simulate(system, revolutions=revs, realizations=64,
+                                          steps_per_rev=64, rng=1),
+                         repeat=1, label="simulate, 64 x 200 revs")
     se = float(ens["variance_standard_error"].values.ravel()[0])
     var = float(ens["variance"].values.ravel()[0])
     # SE of the ensemble mean of 64 records of `revs` revolutions -> per-record relative SE
     rel_one = se / var * np.sqrt(64)
     revs_needed = revs * (rel_one / 0.01) ** 2
+    print(f"simulate, 64 realisations x {revs} revs: {t_sim:.2f} s")
     print(f"simulated variance {var:.5f} vs exact {exact:.5f}; revolutions for 1 % SE: "
           f"{revs_needed:,.0f}")
 

@@ -92,11 +92,13 @@ def ivp_monodromy(system: PeriodicSystem) -> np.ndarray:
 
 def main() -> None:
     omega = np.linspace(-5, 5, 4096)
-    t_psd, psd = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega))
+    t_psd, psd = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega),
+                         label="harmonic_psd, 4096 frequencies, auto N")
     N = psd.attrs["harmonics"]
     print(f"exact PSD, 4096 frequencies (auto N -> {N}, change {psd.attrs['harmonic_change']:.1e})")
     print(f"  rotorrandom harmonic_psd           {t_psd * 1e3:9.1f} ms")
-    t_fixed, _ = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N))
+    t_fixed, _ = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N),
+                         label="harmonic_psd, 4096 frequencies, fixed N")
     print(f"  same at fixed N={N}                 {t_fixed * 1e3:9.1f} ms")
     limit = harmonic._EIG_COND_LIMIT
     harmonic._EIG_COND_LIMIT = -1.0  # force the batched numpy.linalg.solve route
@@ -116,7 +118,7 @@ def main() -> None:
           f"solve {np.max(np.abs(psd_solve.values - psd_loop)) / scale:.1e}")  # fmt: skip
 
     driven = lambda: flapping_system().series([FirstOrder(0.5).shaping_filter()])  # noqa: E731
-    t_cov, cov = best_of(lambda: covariance(driven(), steps=128))
+    t_cov, cov = best_of(lambda: covariance(driven(), steps=128), label="covariance, 128 steps")
     variance = float(cov.mean_output_variance[0])
     t_ivp, variance_ivp = best_of(lambda: ivp_variance(driven()), repeat=1)
     print("exact mean variance (periodic Lyapunov, 128 azimuth steps)")
@@ -125,14 +127,14 @@ def main() -> None:
           f"{variance_ivp:.12f}")  # fmt: skip
     print(f"  ratio                              {t_ivp / t_cov:9.1f} x")
 
-    t_mono, mono = best_of(lambda: monodromy(driven()))
+    t_mono, mono = best_of(lambda: monodromy(driven()), label="monodromy")
     t_mono_ivp, mono_ivp = best_of(lambda: ivp_monodromy(driven()), repeat=1)
     print("monodromy (3 states)")
     print(f"  4th-order Magnus (Gauss nodes)     {t_mono * 1e3:9.1f} ms")
     print(f"  solve_ivp DOP853 rtol 1e-12        {t_mono_ivp * 1e3:9.1f} ms   "
           f"max |difference| {np.max(np.abs(mono - mono_ivp)):.1e}")  # fmt: skip
 
-    t_disc, disc = best_of(lambda: discretize(driven(), 64))
+    t_disc, disc = best_of(lambda: discretize(driven(), 64), label="discretize(64)")
     print(f"discretize(64)                       {t_disc * 1e3:9.1f} ms   "
           f"({disc.substeps} Magnus sub-steps per step)")  # fmt: skip
 

@@ -21,7 +21,7 @@ import warnings
 import numpy as np
 import scipy.integrate
 
-from _timing import thread_comparison
+from _timing import record, thread_comparison
 from rotorrandom.flapping import FlappingEquation
 from rotorrandom.periodic import covariance
 from rotorrandom.simulation import gaussian_record, simulate
@@ -64,6 +64,7 @@ def main() -> None:
     ds = simulate(system, [spectrum], revolutions=revolutions, realizations=realizations,
                   steps_per_rev=steps, rng=1)
     ours, cpu = time.perf_counter() - start, time.process_time() - cpu
+    record(f"simulate, {realizations} x {revolutions} revs", ours)
     exact = float(covariance(system.series([spectrum.shaping_filter()]))["mean_output_variance"]
                   .values.ravel()[0])
     print(f"simulate: {realizations} realisations x {revolutions} revs x {steps} steps/rev: "
@@ -98,6 +99,7 @@ def main() -> None:
             simulate(system, [spectrum], revolutions=revolutions, realizations=realizations,
                      steps_per_rev=steps, rng=1, client=client)
             timings[workers] = time.perf_counter() - start
+            record(f"simulate on a LocalCluster, {workers} worker(s)", timings[workers])
         print(f"dask LocalCluster, {workers} worker(s): {timings[workers]:.2f} s")
     print(f"  scaling 1 -> 2 workers: {timings[1] / timings[2]:.2f}x "
           "(machine shared with other jobs; 2 cores at most)")

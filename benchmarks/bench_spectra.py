@@ -13,7 +13,7 @@ import numpy as np
 import scipy.integrate
 import scipy.signal
 
-from _timing import thread_comparison
+from _timing import record, thread_comparison
 from rotorrandom.estimation import correlation, crossing_counts
 from rotorrandom.spectra import Dryden, FirstOrder
 
@@ -23,6 +23,8 @@ def best(fn, number: int = 3, repeat: int = 3) -> float:
 
 
 def report(name: str, ours: float, other: float, other_name: str) -> None:
+    if name:
+        record(name, ours)
     print(
         f"{name:<44} ours {ours * 1e3:9.3f} ms   {other_name:<26} {other * 1e3:9.3f} ms"
         f"   ratio {other / ours:8.1f}x"
