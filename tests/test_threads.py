@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from threadpoolctl import threadpool_info, threadpool_limits
 
+from rotorrandom import Blade, GustLoads, bending_rms
 from rotorrandom.flapping import FlappingEquation, flapping_psd, flapping_variance
 from rotorrandom.periodic import covariance, discretize, harmonic_psd, monodromy
 from rotorrandom.simulation import simulate
@@ -119,3 +120,23 @@ def test_decorated_flapping_and_simulation_give_the_numbers_of_the_undecorated(t
     a = simulate(system, [spectrum], **kwargs)
     b = simulate.__wrapped__(system, [spectrum], **kwargs)
     np.testing.assert_array_equal(a["variance"].values, b["variance"].values)
+
+
+def test_decorated_blade_modes_and_bending_rms_give_the_numbers_of_the_undecorated(two_threads):
+    blade = Blade.uniform(6.0, 10.0, 5e4, rotor_speed=25.0, root="hinged", hub_radius=0.3,
+                          chord=0.4)
+    model = blade.discretize(30)
+    cls = type(model)
+    for name in ("stiffness", "_real_modes", "_complex_modes"):
+        func = getattr(cls, name).func  # under cached_property
+        limited, plain = func(model), func.__wrapped__(model)
+        if isinstance(limited, np.ndarray):
+            limited, plain = (limited,), (plain,)
+        for a, b in zip(limited, plain, strict=True):
+            np.testing.assert_array_equal(a, b)
+    gust = FirstOrder(12.5, intensity=0.03, frequency_unit="rad/s")
+    loads = GustLoads(model, gust, "full")
+    np.testing.assert_array_equal(
+        bending_rms(model, loads).rms_moment.values,
+        bending_rms.__wrapped__(model, loads).rms_moment.values,
+    )

@@ -47,6 +47,7 @@ import scipy.linalg as sla
 
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.options import TensionMoment, check_option
+from rotorrandom.threads import one_blas_thread
 
 if TYPE_CHECKING:
     from rotorrandom.blade.definition import Blade
@@ -342,6 +343,7 @@ class ElementModel:
         return (w + w.T) / 2
 
     @cached_property
+    @one_blas_thread()
     def stiffness(self) -> np.ndarray:
         """Stiffness matrix k = W^{-1} (eq. 4.1.10), assembled without inverting W.
 
@@ -456,6 +458,7 @@ class ElementModel:
         return omega.copy(), shapes.copy()
 
     @cached_property
+    @one_blas_thread()
     def _real_modes(self) -> tuple[np.ndarray, np.ndarray]:
         return modes_from_factor(self.flexibility_factor(), self.element_mass, np.zeros(()))
 
@@ -496,6 +499,7 @@ class ElementModel:
         return lam.copy(), z.copy()
 
     @cached_property
+    @one_blas_thread()
     def _complex_modes(self) -> tuple[np.ndarray, np.ndarray]:
         m = self.elements
         s = np.sqrt(self.element_mass)

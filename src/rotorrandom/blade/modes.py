@@ -19,6 +19,7 @@ from rotorrandom.blade.definition import Blade
 from rotorrandom.blade.elements import ElementModel, modes_from_factor
 from rotorrandom.errors import InputError
 from rotorrandom.quantities import Quantity
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["MODES", "fan_diagram", "mode_table"]
 
@@ -104,6 +105,7 @@ def mode_table(model: ElementModel, modes: int | None = 6) -> xr.Dataset:
     return ds
 
 
+@one_blas_thread()
 def fan_diagram(
     blade: Blade,
     rotor_speeds: np.ndarray,
