@@ -17,6 +17,12 @@ package keeps the user's settings.
 Nesting is cheap: a process-wide depth counter makes only the outermost entry
 change the limits (OpenBLAS's pthreads pool is process-wide, so the count is
 too: while any thread of the process is inside, BLAS stays at one thread).
+One caveat, measured with the OpenBLAS 0.3.30/0.3.31 of the numpy and scipy
+wheels: once the main thread has set a thread count, a count set from another
+thread is ignored (threadpoolctl reports the main thread's). Entered from the
+main thread, as scripts, notebooks and the CLI do, the limit holds; the sweep's
+dask workers therefore get theirs from their own environment and from a worker
+plugin (:mod:`rotorrandom.sweep.runner`).
 
 >>> from threadpoolctl import threadpool_info
 >>> from rotorrandom.threads import one_blas_thread
