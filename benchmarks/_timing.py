@@ -93,13 +93,14 @@ def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> 
     Returns
     -------
     float
-        Wall time of the whole run with default threads / with one thread.
+        Wall time of the whole run with default threads / with one thread (the
+        process's CPU times and their ratio are printed too).
     """
     import numpy  # noqa: F401  (load the BLAS libraries before asking threadpoolctl)
     import scipy.linalg  # noqa: F401
 
     name = name or getattr(benchmark, "__module__", "benchmark")
-    times = {}
+    times, cpu = {}, {}
     _records.clear()
     for label in ("default", "one"):
         busy = busy_process()
@@ -113,9 +114,10 @@ def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> 
                 print(f"--- {name}: {label} BLAS threads ({_blas_threads()}), one busy process "
                       f"beside, load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores",
                       flush=True)
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.process_time()
                 benchmark()
                 times[label] = time.perf_counter() - t0
+                cpu[label] = time.process_time() - c0  # all threads of this process
         finally:
             _current_run.clear()
             _stop(busy)
@@ -130,5 +132,8 @@ def thread_comparison(benchmark: Callable[[], Any], name: str | None = None) -> 
     ratio = times["default"] / times["one"]
     print(f"=== {name}: whole benchmark with default BLAS threads {times['default']:.2f} s, "
           f"one thread {times['one']:.2f} s, ratio default/one-thread {ratio:.2f} "
-          f"(one busy process beside each run; includes the alternatives)", flush=True)
+          f"(one busy process beside each run; includes the alternatives); CPU time of "
+          f"this process {cpu['default']:.2f} s and {cpu['one']:.2f} s, ratio "
+          f"{cpu['default'] / cpu['one']:.2f} (spinning BLAS threads show here even when the "
+          f"machine's load makes wall times noisy)", flush=True)
     return ratio
