@@ -20,6 +20,7 @@ from rotorrandom.quantities import Quantity
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.grid import GRID_RTOL, frequency_grid
 from rotorrandom.response.modal import ComplexModes, RealModes, RealModesUncoupled
+from rotorrandom.threads import one_blas_thread
 from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power, radius_attrs, rate
 from rotorrandom.units import spectrum_attrs as _spectrum_attrs
 
@@ -289,6 +290,7 @@ def add_statistics(
     )
 
 
+@one_blas_thread()  # 100 elements x 512 frequencies, loaded machine: 73 s, default > 300 s
 def bending_response(
     model: Any,
     loads: Any,
