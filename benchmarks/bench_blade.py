@@ -13,24 +13,20 @@
 3. The fan diagram: one batched solve over 60 rotor speeds against a loop of
    ``discretize`` + ``natural_frequencies``.
 
-Run: ``.venv/bin/python benchmarks/bench_blade.py``. BLAS threads are limited to
-one (``OPENBLAS_NUM_THREADS``, unless set): on the shared 2-core machine threaded
-OpenBLAS made a 200 x 200 eigh 50x slower.
+Run: ``.venv/bin/python benchmarks/bench_blade.py``. The whole benchmark runs twice,
+at the default BLAS threads and with one, each beside a busy process
+(``_timing.thread_comparison``): threaded OpenBLAS once made a 200 x 200 eigh 50x
+slower on the shared 2-core machine.
 """
 
 from __future__ import annotations
-
-import os
-
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import time
 
 import numpy as np
 import scipy.linalg as sla
 
-from _timing import best_time
+from _timing import best_time, thread_comparison
 from rotorrandom import Blade
 from rotorrandom.blade.modes import fan_diagram
 from rotorrandom.reference.rotating_beam import rotating_beam_frequencies
@@ -78,13 +74,13 @@ def time_split(m: int = 200) -> None:
         model.normal_modes()
         model.complex_modes()
 
-    t_asm = best_time(assembly)
+    t_asm = best_time(assembly, label="assembly")
     model = assembly()
     t_stiff = best_time(lambda: type(model).stiffness.func(model))  # P^T (K_theta P), uncached
     cls = type(model)  # time the cached steps uncached, through their functions
-    t_real = best_time(lambda: cls._real_modes.func(model))
-    t_cplx = best_time(lambda: cls._complex_modes.func(model))
-    t_full = best_time(full)
+    t_real = best_time(lambda: cls._real_modes.func(model), label="real modes")
+    t_cplx = best_time(lambda: cls._complex_modes.func(model), label="complex modes")
+    t_full = best_time(full, label="model with its modes, 200 elements")
     t_svd = best_time(lambda: np.linalg.svd(model.influence))
     state = np.block([[np.zeros((m, m)), np.eye(m)],
                       [-model.stiffness / model.element_mass[:, None],
@@ -136,14 +132,19 @@ def accuracy() -> None:
 def fan() -> None:
     blade = Blade.uniform(4.6, 5.9, 2.3e4, 44.4, hub_radius=0.3)
     speeds = np.linspace(0, 66.6, 60)
-    t_batch = best_time(lambda: fan_diagram(blade, speeds, elements=40, modes=5))
+    t_batch = best_time(lambda: fan_diagram(blade, speeds, elements=40, modes=5),
+                        label="fan diagram, batched")
     t_loop = best_time(lambda: [blade.with_rotor_speed(s).discretize(40).natural_frequencies()
                               for s in speeds])
     print(f"\n3. fan diagram, 60 speeds x 40 elements: batched {1e3 * t_batch:.1f} ms, "
           f"loop {1e3 * t_loop:.1f} ms (ratio {t_loop / t_batch:.1f})")
 
 
-if __name__ == "__main__":
+def main() -> None:
     time_split()
     accuracy()
     fan()
+
+
+if __name__ == "__main__":
+    thread_comparison(main, "bench_blade")

@@ -30,6 +30,7 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from _timing import thread_comparison
 from rotorrandom import bending_response
 from rotorrandom.cases.bending import load_blade_case
 
@@ -157,4 +158,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_response")

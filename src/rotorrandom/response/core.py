@@ -25,7 +25,6 @@ from typing import Any, Literal
 
 import numpy as np
 import xarray as xr
-from threadpoolctl import threadpool_limits
 
 from rotorrandom.blade.definition import STATION
 from rotorrandom.errors import InputError, UnstableSystemError
@@ -45,6 +44,7 @@ from rotorrandom.response.statistics import (
     empty_result,
     output_matrices,
 )
+from rotorrandom.threads import one_blas_thread
 from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power
 from rotorrandom.units import spectrum_attrs as _spectrum_attrs
 
@@ -323,6 +323,7 @@ def _csd_rows(
     return [stations, *([joints] * len(outputs))], stations, joints
 
 
+@one_blas_thread()  # 100 elements x 512 frequencies, loaded machine: 73 s, default > 300 s
 def bending_response(
     model: Any,
     loads: Any,
@@ -394,10 +395,7 @@ def bending_response(
         :data:`~rotorrandom.options.SolutionRoute` word of the mean squares), with
         ``states`` (Lyapunov) or ``quadrature_points`` and ``quadrature_rtol``.
     """
-    # 100 x 100 solves and a 200-state Lyapunov equation gain nothing from BLAS threads
-    # and lose up to 10x beside a busy process (issue 11)
-    with threadpool_limits(limits=1, user_api="blas"):  # TODO(threads): one_blas_thread
-        return _response(model, loads, omega, method, modes, spectra, csd, csd_stations,
+    return _response(model, loads, omega, method, modes, spectra, csd, csd_stations,
                          mean_square, levels)
 
 

@@ -39,6 +39,7 @@ from rotorrandom.response.statistics import (
     empty_result,
     output_matrices,
 )
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["augmented_system", "bending_rms", "output_covariances"]
 
@@ -175,6 +176,7 @@ def output_covariances(
     return cov, cov_rate, 0.5 * (modal + modal.T), int(A.shape[0])
 
 
+@one_blas_thread()
 def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3.0)) -> xr.Dataset:
     """Exact RMS flap-bending response by one Lyapunov equation (no frequency sweep).
 
