@@ -395,8 +395,9 @@ def bending_response(
         :data:`~rotorrandom.options.SolutionRoute` word of the mean squares), with
         ``states`` (Lyapunov) or ``quadrature_points`` and ``quadrature_rtol``.
     """
-    return _response(model, loads, omega, method, modes, spectra, csd, csd_stations,
-                         mean_square, levels)
+    return _response(
+        model, loads, omega, method, modes, spectra, csd, csd_stations, mean_square, levels
+    )
 
 
 def _response(
