@@ -60,8 +60,10 @@ import xarray as xr
 
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.flapping.equation import ADVANCE_RATIO
+from rotorrandom.blade.modes import MODES
 from rotorrandom.options import ForwardFlightInput, SolutionRoute, check_option
 from rotorrandom.periodic import PeriodicSystem, covariance
+from rotorrandom.periodic.spectral_lyapunov import CovarianceMethod
 from rotorrandom.quantities import check_integer
 
 __all__ = ["forward_flight_rms", "forward_flight_system"]
@@ -153,7 +155,11 @@ def _aerodynamic_coefficients(
 
 
 def forward_flight_system(
-    model: Any, advance_ratio: float, *, input: ForwardFlightInput = "gust"
+    model: Any,
+    advance_ratio: float,
+    *,
+    input: ForwardFlightInput = "gust",
+    modes: int | None = None,
 ) -> PeriodicSystem:
     """The rigid-element blade in forward flight as a periodic system (2m states).
 
@@ -184,22 +190,32 @@ def forward_flight_system(
         ``rho a c l U_T / 2`` per unit w. ``"angle_of_attack"``: the report's uniform
         angle of attack alpha [rad] (right-hand side of eqs. 3.1.1, 4.1.1), force
         ``rho a c l U_T^2 / 2`` per radian.
+    modes : int, optional
+        Keep only the first N hover normal modes (``model.normal_modes()``, the
+        undamped modes in rotation): the Galerkin projection ``y = Phi_N eta``,
+        states ``[nu eta, eta']`` (nu = omega / Omega, the scaled modal
+        coordinates of :func:`forward_flight_rms`), 2N states. ``None`` (default):
+        the full 2m-state system in physical coordinates. N >= m keeps all modes
+        (an exact change of coordinates).
 
     Returns
     -------
     PeriodicSystem
         States ``y_0..y_{m-1}, dy_0..`` (deflections [m] and their azimuth
-        derivatives), one input (w or alpha, in azimuth time), outputs the
-        deflections (m rows) followed by the joint bending moments
-        ``moment_matrix @ y`` (m rows, eq. 4.1.8). Time is azimuth.
+        derivatives; modal states ``q0..``, ``dq0..`` with ``modes``), one input (w
+        or alpha, in azimuth time), outputs the deflections (m rows) followed by
+        the joint bending moments ``moment_matrix @ y`` (m rows, eq. 4.1.8). Time
+        is azimuth.
 
     Raises
     ------
     InputError
-        Bad ``advance_ratio`` (outside [0, 10] or not a number), ``input``, or a
-        model without chord or rotor speed.
+        Bad ``advance_ratio`` (outside [0, 10] or not a number), ``input``,
+        ``modes``, or a model without chord or rotor speed.
     """
     check_option("input", input, ForwardFlightInput)
+    if modes is not None:
+        MODES.check(modes)
     _check_model(model)
     mu = _check_advance_ratio(advance_ratio)
     omega = float(model.rotor_speed)
@@ -220,7 +236,7 @@ def forward_flight_system(
     c = np.zeros((1, 2 * m, 2 * m))
     c[0, :m, :m] = np.eye(m)
     c[0, m:, :m] = moment
-    return PeriodicSystem(
+    system = PeriodicSystem(
         a,
         b,
         c,
@@ -228,12 +244,14 @@ def forward_flight_system(
         input_names=["gust" if input == "gust" else "angle_of_attack"],
         output_names=[f"deflection{i}" for i in range(m)] + [f"moment{i}" for i in range(m)],
     )
+    return system if modes is None else _balanced(system, model, modes)
 
 
-def _balanced(system: PeriodicSystem, model: Any) -> PeriodicSystem:
-    """The same system in scaled hover-modal coordinates ``z = [nu eta, eta']``.
+def _balanced(system: PeriodicSystem, model: Any, modes: int | None = None) -> PeriodicSystem:
+    """The system in scaled hover-modal coordinates ``z = [nu eta, eta']``, N modes.
 
-    ``y = Phi eta`` with the mass-normalised modes of ``model.normal_modes()`` and
+    ``y = Phi eta`` with the first N (all if None) mass-normalised modes of
+    ``model.normal_modes()`` (Galerkin projection, ``eta = Phi_N^T M y``) and
     nu = omega / Omega, so the constant part of A is ``[[0, nu], [-nu, ...]]``:
     balanced (as ``rotorrandom.response.rms``), which keeps the small high-mode
     covariance the moments depend on and bounds ||A|| by the highest frequency in
@@ -245,30 +263,45 @@ def _balanced(system: PeriodicSystem, model: Any) -> PeriodicSystem:
         raise InputError("model.stiffness: has a zero natural frequency (rigid mode); no RMS")
     mass = np.asarray(model.element_mass, dtype=float)
     m = mass.size
-    t = np.zeros((2 * m, 2 * m))
-    t[:m, :m] = shapes / nu
-    t[m:, m:] = shapes
-    t_inv = np.zeros((2 * m, 2 * m))
-    t_inv[:m, :m] = nu[:, None] * (shapes.T * mass)
-    t_inv[m:, m:] = shapes.T * mass
+    n = m if modes is None else min(int(modes), m)
+    shapes, nu = shapes[:, :n], nu[:n]
+    t = np.zeros((2 * m, 2 * n))
+    t[:m, :n] = shapes / nu
+    t[m:, n:] = shapes
+    t_inv = np.zeros((2 * n, 2 * m))
+    t_inv[:n, :m] = nu[:, None] * (shapes.T * mass)
+    t_inv[n:, m:] = shapes.T * mass
     return PeriodicSystem(
         t_inv @ system.a @ t,
         t_inv @ system.b,
         system.c @ t,
+        state_names=[f"q{i}" for i in range(n)] + [f"dq{i}" for i in range(n)],
         input_names=system.input_names,
         output_names=system.output_names,
     )
 
 
 def forward_flight_rms(
-    model: Any, gust_spectrum: Any, advance_ratio: float, *, azimuth_steps: int = 64
+    model: Any,
+    gust_spectrum: Any,
+    advance_ratio: float,
+    *,
+    azimuth_steps: int = 64,
+    modes: int | None = None,
+    covariance_method: CovarianceMethod = "spectral",
 ) -> xr.Dataset:
     """Exact RMS deflections and joint moments of the blade in forward flight.
 
     The periodic system of :func:`forward_flight_system` (gust input), in series
     with the gust shaping filter in azimuth time, solved by the periodic Lyapunov
     equation (:func:`rotorrandom.periodic.covariance`): the cyclostationary covariance over
-    the revolution and its time average. At mu = 0 this is the hover result of
+    the revolution and its time average. The system is written in scaled
+    hover-modal coordinates (all modes, or the first ``modes``). By default the
+    equation is solved in the harmonic domain
+    (:mod:`rotorrandom.periodic.spectral_lyapunov`): exact to the model (tolerances
+    1e-13 on the harmonic truncation and the solve), its cost set by the 2/rev
+    coefficients, not by the highest elastic mode, about m^3 in the elements.
+    At mu = 0 this is the hover result of
     :func:`rotorrandom.bending_rms` with a spanwise fully correlated gust
     (eq. 4.2.8, eq. 4.4.20 for the moments).
 
@@ -284,7 +317,18 @@ def forward_flight_rms(
         mu in [0, 10] (warning above 0.5, see :func:`forward_flight_system`).
     azimuth_steps : int
         Uniform azimuth steps per revolution of the covariance (its reporting grid
-        and the time average, trapezoidal, spectrally accurate).
+        and, with ``covariance_method="magnus"``, of the time average,
+        trapezoidal, spectrally accurate).
+    modes : int, optional
+        Keep the first N hover normal modes (see :func:`forward_flight_system`);
+        default all (exact to the model). Measured for the packaged articulated
+        blade at mu = 0.3 (benchmarks/bench_forward_flight.py): 6 modes give the
+        RMS moments within about 1 % of all modes.
+    covariance_method : {"spectral", "magnus"}
+        The route of :func:`rotorrandom.periodic.covariance`: ``"spectral"``
+        (default, harmonic domain) or ``"magnus"`` (time stepping, the reference
+        for small models; its step is set by the highest mode, so its cost grows
+        about as m^4.7 and it warns near 40 elements).
 
     Returns
     -------
@@ -294,17 +338,21 @@ def forward_flight_rms(
         station)`` and ``rms_moment_by_azimuth(azimuth, joint)`` over the
         revolution (azimuth [rad]). Coordinates ``station`` (element midpoints),
         ``joint`` (``model.joint_positions``). Attrs: ``advance_ratio``,
-        ``rotor_speed``, ``method``.
+        ``rotor_speed``, ``method``, ``covariance_method``, ``modes``.
 
     Raises
     ------
     InputError
-        Bad ``advance_ratio``, ``gust_spectrum`` or ``azimuth_steps``.
+        Bad ``advance_ratio``, ``gust_spectrum``, ``azimuth_steps``, ``modes`` or
+        ``covariance_method``.
     UnstableSystemError
         If the blade in forward flight is unstable (Floquet multiplier >= 1).
     """
     system = forward_flight_system(model, advance_ratio, input="gust")
     steps = check_integer("azimuth_steps", azimuth_steps, minimum=1)
+    check_option("covariance_method", covariance_method, CovarianceMethod)
+    if modes is not None:
+        MODES.check(modes)
     unit = getattr(gust_spectrum, "frequency_unit", None)
     if unit == "rad/s":
         gust = gust_spectrum.to_azimuth(float(model.rotor_speed))
@@ -319,8 +367,9 @@ def forward_flight_rms(
         gust = gust.shaping_filter()  # raises InputError when not rational
     if not all(hasattr(gust, k) for k in ("a", "b", "c", "d")):
         raise InputError(f"gust_spectrum = {gust_spectrum!r}: has no shaping filter")
-    cov = covariance(_balanced(system, model).series([gust]), steps=steps)
-    m = model.elements if hasattr(model, "elements") else system.n_states // 2
+    reduced = _balanced(system, model, modes)
+    cov = covariance(reduced.series([gust]), steps=steps, method=covariance_method)
+    m = system.n_states // 2
     mean = np.sqrt(np.clip(cov.mean_output_variance.values, 0.0, None))
     by_azimuth = np.sqrt(np.clip(cov.output_variance.values, 0.0, None))
     azimuth = np.asarray(cov.azimuth.values, dtype=float)
@@ -346,6 +395,8 @@ def forward_flight_rms(
         rotor_speed=float(model.rotor_speed),
         azimuth_steps=steps,
         method=_ROUTE,
+        covariance_method=covariance_method,
+        modes=reduced.n_states // 2,
         source="periodic.covariance of forward_flight_system in series with the gust filter",
     )
     return ds

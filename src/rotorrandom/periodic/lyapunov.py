@@ -34,6 +34,11 @@ from rotorrandom.periodic.propagation import (
     prefix_sequence,
     reduce_sequence,
 )
+from rotorrandom.periodic.spectral_lyapunov import (
+    CovarianceMethod,
+    covariance_harmonics,
+    evaluate_harmonics,
+)
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.quantities import check_integer
 
@@ -79,6 +84,7 @@ def covariance(
     noise: Noise = "white",
     azimuth: Any = None,
     steps: int = 128,
+    method: CovarianceMethod = "magnus",
 ) -> xr.Dataset:
     """Periodic state and output covariance under unit white noise.
 
@@ -98,7 +104,15 @@ def covariance(
         Uniform azimuth steps per revolution for the propagation and for the time
         average (trapezoidal rule on a periodic uniform grid, which converges
         spectrally, i.e. faster than any power of 1/steps, for smooth periodic
-        integrands; Trefethen & Weideman 2014, SIAM Rev. 56).
+        integrands; Trefethen & Weideman 2014, SIAM Rev. 56). With
+        ``method="spectral"`` only the reporting grid.
+    method : {"magnus", "spectral"}
+        ``"magnus"``: step maps by the Magnus / Van Loan integrator and the
+        discrete Lyapunov equation of the monodromy (the reference; its step is
+        set by the fastest mode of A). ``"spectral"``: the harmonic-domain
+        Lyapunov equation (:mod:`~rotorrandom.periodic.spectral_lyapunov`), whose
+        cost is set by the periodic coefficients, for large systems with fast
+        modes (the blade in forward flight); the time average is exact (``P_0``).
 
     Returns
     -------
@@ -126,12 +140,15 @@ def covariance(
     """
     system = as_periodic_system(system)
     check_option("noise", noise, Noise)
+    check_option("method", method, CovarianceMethod)
     steps = check_integer("steps", steps, minimum=1)
     if np.any(system.d):
         raise InputError(
             "d: the system has a non-zero feed-through D, so white noise reaches the "
             "output directly and its variance is infinite; use a strictly proper system"
         )
+    if method == "spectral":
+        return _spectral_covariance(system, azimuth, steps)
     require_stable(system)
     phi, q, per, estimate = step_maps(system, steps)
     phi_rev, w_rev = reduce_sequence(phi, q)
@@ -148,14 +165,58 @@ def covariance(
     if azimuth is None:
         t, p_t, c_t = grid_t, grid_p, c_grid
     else:
-        t = np.asarray(azimuth, dtype=float).reshape(-1)
-        if t.size == 0 or not np.all(np.isfinite(t)):
-            raise InputError(f"azimuth: expected finite azimuths [rad]; got {azimuth!r}")
+        t = _azimuths(azimuth)
         reduced = np.mod(t, 2 * np.pi)
         k = np.minimum((reduced / (2 * np.pi / steps)).astype(int), steps - 1)
         phi_t, q_t, _, _ = interval_maps(system, grid_t[k], reduced, per)
         p_t = phi_t @ grid_p[k] @ np.swapaxes(phi_t, -1, -2) + q_t
         _, _, c_t, _ = system.matrices(t)
+    attrs = {
+        "covariance_method": "magnus",
+        "substeps_per_step": per,
+        "integration_error_estimate": estimate,
+    }
+    return _dataset(system, t, p_t, c_t, mean_state, mean_output, steps, attrs)
+
+
+def _spectral_covariance(system: Any, azimuth: Any, steps: int) -> xr.Dataset:
+    """The covariance Dataset from the harmonics of P (``method="spectral"``)."""
+    p_k, info = covariance_harmonics(system)
+    H = p_k.shape[0] // 2
+    t = 2 * np.pi * np.arange(steps) / steps if azimuth is None else _azimuths(azimuth)
+    p_t = evaluate_harmonics(p_k, t)
+    _, _, c_t, _ = system.matrices(t)
+    # time average of C P C^T: exact on a uniform grid finer than its highest harmonic
+    fine = 2 * (H + 2 * system.harmonics) + 1
+    grid = 2 * np.pi * np.arange(fine) / fine
+    _, _, c_grid, _ = system.matrices(grid)
+    mean_output = np.einsum("tpi,tij,tpj->p", c_grid, evaluate_harmonics(p_k, grid), c_grid)
+    attrs = {
+        "covariance_method": "spectral",
+        "harmonics": H,
+        "gmres_iterations": info["iterations"],
+        "outermost_harmonic": info["tail"],
+    }
+    return _dataset(system, t, p_t, c_t, p_k[H].real, mean_output / fine, steps, attrs)
+
+
+def _azimuths(azimuth: Any) -> np.ndarray:
+    t = np.asarray(azimuth, dtype=float).reshape(-1)
+    if t.size == 0 or not np.all(np.isfinite(t)):
+        raise InputError(f"azimuth: expected finite azimuths [rad]; got {azimuth!r}")
+    return t
+
+
+def _dataset(
+    system: Any,
+    t: np.ndarray,
+    p_t: np.ndarray,
+    c_t: np.ndarray,
+    mean_state: np.ndarray,
+    mean_output: np.ndarray,
+    steps: int,
+    attrs: dict[str, Any],
+) -> xr.Dataset:
     p_t = 0.5 * (p_t + np.swapaxes(p_t, -1, -2))
     out_cov = c_t @ p_t @ np.swapaxes(c_t, -1, -2)
     states = list(system.state_names)
@@ -200,8 +261,7 @@ def covariance(
             "method": "periodic-lyapunov",
             "noise": "unit white",
             "steps": steps,
-            "substeps_per_step": per,
-            "integration_error_estimate": estimate,
+            **attrs,
             "frequency_unit": "per rev",
         },
     )

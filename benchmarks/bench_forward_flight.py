@@ -1,0 +1,104 @@
+"""Benchmark: the blade in forward flight at real size (issue 11, item 3).
+
+``forward_flight_rms`` for the packaged articulated blade (``articulated`` case:
+its blade and its gust) at advance ratio 0.3, as a user calls it:
+
+1. the exact route (all modes, the harmonic-domain periodic Lyapunov equation,
+   the default) at 10, 20, 40, 80 elements, and the cost exponent in m fitted
+   over 10-80 elements (targets: 40 elements < 5 s, 80 < 60 s);
+2. the modal route with 6 hover modes (``modes=6``): its time and its largest
+   relative error in the RMS joint moment over the joints against the exact route
+   (target 1 %);
+3. the previous route, ``covariance_method="magnus"`` (time stepping at the rate of
+   the highest mode), where affordable (10 and 20 elements): its time, the ratio,
+   and the agreement of the two.
+
+Each time is the best of a few calls on a fresh model (the periodic solvers cache
+per system; a new call builds a new system). Run at the default BLAS threads and
+again with one BLAS thread (``threadpoolctl``), both in this run.
+
+Run: ``PYTHONPATH=src .venv/bin/python benchmarks/bench_forward_flight.py``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from rotorrandom.blade import forward_flight_rms
+from rotorrandom.cases.bending import load_blade_case
+
+ADVANCE_RATIO = 0.3
+ELEMENTS = (10, 20, 40, 80)
+MAGNUS_ELEMENTS = (10, 20)
+MODES = 6
+
+
+def timed(fn, repeat: int):
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def max_relative_error(got, want) -> float:
+    want = np.asarray(want)
+    keep = want > 1e-9 * want.max()  # the hinge moment of the articulated blade is zero
+    return float(np.max(np.abs(np.asarray(got)[keep] - want[keep]) / want[keep]))
+
+
+def run(label: str) -> None:
+    built = load_blade_case("articulated").build()
+    blade, gust = built.blade, built.gust_spectrum
+    print(f"\n== {label} ==")
+    print(" m   exact [s]  modes=6 [s]  modes=6 max rel err (moment)  magnus [s]  ratio  "
+          "|exact-magnus|/exact")
+    times = []
+    for m in ELEMENTS:
+        repeat = 3 if m <= 20 else 1
+
+        def exact(m=m):
+            return forward_flight_rms(blade.discretize(m), gust, ADVANCE_RATIO)
+
+        def modal(m=m):
+            return forward_flight_rms(blade.discretize(m), gust, ADVANCE_RATIO, modes=MODES)
+
+        t_exact, ref = timed(exact, repeat)
+        t_modal, trunc = timed(modal, 3)
+        err = max_relative_error(trunc.rms_moment, ref.rms_moment)
+        times.append(t_exact)
+        line = f"{m:3d}  {t_exact:9.2f}  {t_modal:11.3f}  {err:27.2e}"
+        if m in MAGNUS_ELEMENTS:
+            t_mag, mag = timed(
+                lambda m=m: forward_flight_rms(
+                    blade.discretize(m), gust, ADVANCE_RATIO, covariance_method="magnus"
+                ),
+                1,
+            )
+            agree = max(
+                max_relative_error(ref.rms_moment, mag.rms_moment),
+                max_relative_error(ref.rms_deflection, mag.rms_deflection),
+            )
+            line += f"  {t_mag:10.2f}  {t_mag / t_exact:5.1f}  {agree:.1e}"
+        print(line, flush=True)
+    slope = np.polyfit(np.log(ELEMENTS), np.log(times), 1)[0]
+    print(f"cost exponent in m (least squares, {ELEMENTS[0]}-{ELEMENTS[-1]} elements): "
+          f"{slope:.2f}")
+    print(f"targets: 40 elements {times[2]:.1f} s (< 5 s), 80 elements {times[3]:.1f} s (< 60 s)")
+
+
+def main() -> None:
+    print(f"forward_flight_rms, articulated case, mu = {ADVANCE_RATIO}; load "
+          f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    run("default BLAS threads")
+    with threadpool_limits(limits=1, user_api="blas"):
+        run("one BLAS thread")
+
+
+if __name__ == "__main__":
+    main()
