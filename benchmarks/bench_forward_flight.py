@@ -6,9 +6,11 @@ its blade and its gust) at advance ratio 0.3, as a user calls it:
 1. the exact route (all modes, the harmonic-domain periodic Lyapunov equation,
    the default) at 10, 20, 40, 80 elements, and the cost exponent in m fitted
    over 10-80 elements (targets: 40 elements < 5 s, 80 < 60 s);
-2. the modal route with 6 hover modes (``modes=6``): its time and its largest
-   relative error in the RMS joint moment over the joints against the exact route
-   (target 1 %);
+2. the modal route with 6 hover modes (``modes=6``, with the static correction
+   of the discarded modes): its time and its largest relative error in the RMS
+   joint moment over the joints against the exact route (target 1 %), the same
+   error relative to the largest RMS moment, the joints above 1 %, and the
+   fewest modes that meet 1 % at every joint;
 3. the previous route, ``covariance_method="magnus"`` (time stepping at the rate of
    the highest mode), where affordable (10 and 20 elements): its time, the ratio,
    and the agreement of the two.
@@ -46,18 +48,30 @@ def timed(fn, repeat: int):
     return best, out
 
 
-def max_relative_error(got, want) -> float:
+def relative_errors(got, want) -> np.ndarray:
     want = np.asarray(want)
     keep = want > 1e-9 * want.max()  # the hinge moment of the articulated blade is zero
-    return float(np.max(np.abs(np.asarray(got)[keep] - want[keep]) / want[keep]))
+    return np.abs(np.asarray(got)[keep] - want[keep]) / want[keep]
+
+
+def max_relative_error(got, want) -> float:
+    return float(relative_errors(got, want).max())
+
+
+def modes_for_one_percent(model, gust, exact) -> int:
+    for n in range(MODES, model.elements + 1):
+        got = forward_flight_rms(model, gust, ADVANCE_RATIO, modes=n)
+        if max_relative_error(got.rms_moment, exact.rms_moment) <= 0.01:
+            return n
+    return model.elements
 
 
 def run(label: str) -> None:
     built = load_blade_case("articulated").build()
     blade, gust = built.blade, built.gust_spectrum
     print(f"\n== {label} ==")
-    print(" m   exact [s]  modes=6 [s]  modes=6 max rel err (moment)  magnus [s]  ratio  "
-          "|exact-magnus|/exact")
+    print(" m   exact [s]  modes=6 [s]  6 modes: max rel err  /max moment  joints>1%  "
+          "modes for 1%  magnus [s]  ratio  |exact-magnus|/exact")
     times = []
     for m in ELEMENTS:
         repeat = 3 if m <= 20 else 1
@@ -70,9 +84,13 @@ def run(label: str) -> None:
 
         t_exact, ref = timed(exact, repeat)
         t_modal, trunc = timed(modal, 3)
-        err = max_relative_error(trunc.rms_moment, ref.rms_moment)
+        rel = relative_errors(trunc.rms_moment, ref.rms_moment)
+        moment = ref.rms_moment.values
+        of_max = float(np.max(np.abs(trunc.rms_moment.values - moment)) / moment.max())
+        need = modes_for_one_percent(blade.discretize(m), gust, ref)
         times.append(t_exact)
-        line = f"{m:3d}  {t_exact:9.2f}  {t_modal:11.3f}  {err:27.2e}"
+        line = (f"{m:3d}  {t_exact:9.2f}  {t_modal:11.3f}  {rel.max():19.2e}  {of_max:11.2e}  "
+                f"{int(np.sum(rel > 0.01)):6d}/{rel.size:<3d} {need:11d}")
         if m in MAGNUS_ELEMENTS:
             t_mag, mag = timed(
                 lambda m=m: forward_flight_rms(

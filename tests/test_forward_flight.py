@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from typing import get_args
 
 import numpy as np
@@ -9,6 +10,7 @@ import pytest
 
 from rotorrandom import Blade, simulate
 from rotorrandom.blade import forward_flight_rms, forward_flight_system
+from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.loads import GustLoads
 from rotorrandom.options import SolutionRoute
@@ -218,3 +220,77 @@ def test_other_bad_arguments_name_themselves():
 def test_high_advance_ratio_warns():
     with pytest.warns(RotorRandomWarning, match="quasi-static linear"):
         forward_flight_system(cantilever(4), 0.6)
+
+
+# --------------------------------------------- 5. the exact route at real size, modal route
+def articulated(elements: int):
+    built = load_blade_case("articulated").build()
+    return built.blade.discretize(elements), built.gust_spectrum
+
+
+@pytest.mark.parametrize("elements", [6, 10])
+def test_spectral_route_equals_magnus_route(elements):
+    """The harmonic-domain Lyapunov (default) against the Magnus step maps, mu = 0.3."""
+    model, gust = articulated(elements)
+    spectral = forward_flight_rms(model, gust, 0.3)
+    magnus = forward_flight_rms(model, gust, 0.3, covariance_method="magnus")
+    assert spectral.attrs["covariance_method"] == "spectral"
+    assert magnus.attrs["covariance_method"] == "magnus"
+    for name in ("rms_deflection", "rms_moment", "rms_deflection_by_azimuth",
+                 "rms_moment_by_azimuth"):
+        want = magnus[name].values
+        # measured 1.2e-12 of the largest value (both routes); the hinge moment is zero
+        np.testing.assert_allclose(spectral[name].values, want, rtol=1e-8,
+                                   atol=1e-12 * np.abs(want).max())
+
+
+@pytest.mark.parametrize("covariance_method", ["spectral", "magnus"])
+def test_zero_advance_ratio_equals_bending_rms_to_1e_10(covariance_method):
+    model = cantilever(8)
+    gust = Dryden(1.0, 100.0, 50.0)
+    hover = bending_rms(model, GustLoads(model, gust, correlation="full"))
+    forward = forward_flight_rms(model, gust, 0.0, covariance_method=covariance_method)
+    np.testing.assert_allclose(forward.rms_deflection, hover.rms_deflection, rtol=1e-10)
+    np.testing.assert_allclose(forward.rms_moment, hover.rms_moment, rtol=1e-10)
+
+
+def test_all_modes_is_the_exact_route_and_six_modes_within_their_measured_error():
+    model, gust = articulated(20)
+    exact = forward_flight_rms(model, gust, 0.3)
+    full = forward_flight_rms(model, gust, 0.3, modes=20)
+    assert full.attrs["modes"] == 20 and exact.attrs["modes"] == 20
+    for name in ("rms_deflection", "rms_moment"):
+        np.testing.assert_allclose(full[name], exact[name], rtol=1e-12, atol=0)
+    # a Galerkin change of coordinates with all modes: the same RMS (measured 3e-15)
+    system = forward_flight_system(model, 0.3, modes=20)
+    assert system.n_states == 40 and system.state_names[0] == "q0"
+    six = forward_flight_rms(model, gust, 0.3, modes=6)
+    assert six.attrs["modes"] == 6
+    moment, got = exact.rms_moment.values, six.rms_moment.values
+    inner = slice(1, -2)  # the hinge moment is zero; the two outermost joints below 0.3 max
+    # measured (bench_forward_flight): deflections 1.2e-5; moments 0.3 % on the inner
+    # joints, 0.7 % and 2.2 % at the two outermost (0.29 and 0.09 of the largest moment)
+    np.testing.assert_allclose(got[inner], moment[inner], rtol=0.005)
+    np.testing.assert_allclose(got, moment, rtol=0, atol=0.003 * moment.max())
+    np.testing.assert_allclose(six.rms_deflection, exact.rms_deflection, rtol=3e-5)
+    # and the truncation is not trivially exact: the static correction matters
+    assert np.abs(got - moment).max() > 1e-4 * moment.max()
+
+
+def test_no_accuracy_warning_at_40_elements_on_the_packaged_articulated_case():
+    model, gust = articulated(40)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ds = forward_flight_rms(model, gust, 0.3)
+    assert np.all(np.isfinite(ds.rms_moment)) and ds.attrs["covariance_method"] == "spectral"
+
+
+def test_bad_modes_and_covariance_method_name_themselves():
+    model = cantilever(4)
+    gust = FirstOrder(OMEGA, frequency_unit="rad/s")
+    with pytest.raises(InputError, match="^modes = 0"):
+        forward_flight_rms(model, gust, 0.1, modes=0)
+    with pytest.raises(InputError, match="^modes = "):
+        forward_flight_system(model, 0.1, modes=1.5)
+    with pytest.raises(InputError, match="^covariance_method = 'exact'"):
+        forward_flight_rms(model, gust, 0.1, covariance_method="exact")

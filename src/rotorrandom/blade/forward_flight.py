@@ -271,14 +271,51 @@ def _balanced(system: PeriodicSystem, model: Any, modes: int | None = None) -> P
     t_inv = np.zeros((2 * n, 2 * m))
     t_inv[:n, :m] = nu[:, None] * (shapes.T * mass)
     t_inv[n:, m:] = shapes.T * mass
+    c, d = system.c @ t, system.d
+    if n < m:
+        c, d = _static_correction(system, model, t, n)
     return PeriodicSystem(
         t_inv @ system.a @ t,
         t_inv @ system.b,
-        system.c @ t,
+        c,
+        d,
         state_names=[f"q{i}" for i in range(n)] + [f"dq{i}" for i in range(n)],
         input_names=system.input_names,
         output_names=system.output_names,
     )
+
+
+def _static_correction(
+    system: PeriodicSystem, model: Any, t: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Outputs with the quasi-static response of the discarded modes (mode acceleration).
+
+    In azimuth time ``M y'' + K_s y = f(psi)``, ``K_s = K / Omega^2`` and f the
+    aerodynamic and gust forces (everything of A and B but the structural
+    stiffness). The modes above N respond to f quasi-statically, ``y_res = R f``
+    with the residual flexibility ``R = K_s^-1 - Phi_N nu_N^-2 Phi_N^T``
+    (mass-normalised modes; e.g. Craig & Kurdila, *Fundamentals of Structural
+    Dynamics*, 2006, sec. 14.3, the mode-acceleration method), with f evaluated
+    on the retained motion. R f enters the outputs only: periodic C(psi) and a
+    feed-through D(psi) of the gust (harmonics up to 2/rev, as A and B).
+    """
+    freq, shapes = model.normal_modes()
+    nu = np.asarray(freq, dtype=float)[:n] / float(model.rotor_speed)
+    shapes = shapes[:, :n]
+    mass = np.asarray(model.element_mass, dtype=float)
+    m = mass.size
+    k_s = np.asarray(model.stiffness, dtype=float) / float(model.rotor_speed) ** 2
+    residual = np.linalg.inv(k_s) - (shapes / nu**2) @ shapes.T
+    K = system.harmonics
+    # f = M (A[m:] + M^-1 K_s [I 0]) x + M B[m:] u, per harmonic
+    force_state = mass[None, :, None] * system.a[:, m:, :]
+    force_state[K, :, :m] += k_s
+    force_input = mass[None, :, None] * system.b[:, m:, :]
+    c_y = system.c[K, :, :m].real  # constant outputs that read the deflections only
+    c = c_y @ residual @ force_state @ t
+    c[K] += c_y @ t[:m]
+    d = c_y @ residual @ force_input
+    return c, d
 
 
 def forward_flight_rms(

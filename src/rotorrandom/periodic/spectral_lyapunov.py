@@ -20,7 +20,7 @@ n the states), the high, fast modes of A_0 are treated exactly (they only enter
 the triangular solves, never a step size), and the number of harmonics H is set
 by the periodic coefficients (the covariance of a system with 2/rev
 coefficients is an analytic function of t whose harmonics decay
-geometrically): H grows from 16 until the two outermost harmonics of P are below
+geometrically): H grows from 20 until the two outermost harmonics of P are below
 ``HARMONIC_RTOL`` relative to the largest. The GMRES residual is driven to
 ``SOLVE_RTOL``.
 
@@ -30,9 +30,15 @@ Magnus route of :mod:`~rotorrandom.periodic.propagation` must step at the
 highest mode. For small systems the Magnus route stays the reference (tests:
 the two agree to 1e-10).
 
-Stability is checked by the characteristic exponents of the truncated Hill
-matrix (:func:`~rotorrandom.periodic.harmonic.hill_exponents`), whose cost does
-not depend on the highest mode either.
+Stability is checked by the characteristic exponents of the Hill matrix
+truncated at the K harmonics of A
+(:func:`~rotorrandom.periodic.harmonic.hill_exponents`), whose cost does not
+depend on the highest mode either (measured on the 8-element blade at mu = 0.3:
+the largest real part within 5e-7 of the Floquet multipliers' one).
+
+BLAS runs on one thread for systems of fewer than ``THREADED_STATES`` states,
+where more threads only add overhead (measured: 7x slower at 21 states with two
+threads on a shared 2-core machine), and with the library's threads above.
 """
 
 from __future__ import annotations
@@ -44,6 +50,7 @@ from typing import Any, Literal
 import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
+from threadpoolctl import threadpool_limits
 
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.periodic.cache import memo
@@ -60,8 +67,10 @@ CovarianceMethod = Literal["magnus", "spectral"]
 HARMONIC_RTOL = 1e-13
 #: Relative residual of the preconditioned GMRES solve.
 SOLVE_RTOL = 1e-13
+#: Fewer states than this: BLAS limited to one thread (threads cost more than they give).
+THREADED_STATES = 64
 #: Starting and largest number H of harmonics of P.
-START_HARMONICS = 16
+START_HARMONICS = 20
 MAX_HARMONICS = 128
 
 
@@ -196,7 +205,7 @@ def covariance_harmonics(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
     system = as_periodic_system(system)
 
     def compute() -> tuple[np.ndarray, dict[str, Any]]:
-        exponents = hill_exponents(system, max(2 * system.harmonics, 1))
+        exponents = hill_exponents(system, max(system.harmonics, 1))
         require_stable_multipliers(np.exp(2 * np.pi * exponents))
         if system.is_constant:
             a0 = system.a[system.harmonics].real
@@ -204,25 +213,31 @@ def covariance_harmonics(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
             p0 = scipy.linalg.solve_continuous_lyapunov(a0, -g[0])
             return p0[None].astype(complex), {"harmonics": 0, "iterations": 0, "tail": 0.0}
         H = START_HARMONICS
-        while True:
-            p, iterations = _solve(system, H)
-            norms = np.linalg.norm(p, axis=(1, 2))
-            tail = float(max(norms[0], norms[1])) / float(norms.max())
-            if tail <= HARMONIC_RTOL or 2 * H > MAX_HARMONICS:
-                break
-            # geometric decay: enough harmonics to reach the tolerance, at least double
-            rate = (norms[1] / norms[H]) ** (1 / (H - 1)) if norms[H] > 0 else 0.0
-            need = H + math.ceil(math.log(HARMONIC_RTOL / tail) / math.log(rate)) + 2 \
-                if 0 < rate < 1 else 2 * H
-            H = min(max(need, H + 4), MAX_HARMONICS)
-        if tail > HARMONIC_RTOL:
-            raise InputError(
-                f"system: the periodic covariance needs more than {MAX_HARMONICS} harmonics "
-                f"(outermost {tail:.2g} of the largest); use method='magnus'"
-            )
-        return p, {"harmonics": H, "iterations": iterations, "tail": tail}
+        limit = 1 if system.n_states < THREADED_STATES else None
+        with threadpool_limits(limits=limit, user_api="blas"):
+            return _truncated(system, H)
 
     return memo(system, ("spectral-lyapunov",), compute)
+
+
+def _truncated(system: Any, H: int) -> tuple[np.ndarray, dict[str, Any]]:
+    """Solve with H harmonics, and with more until the outermost two are negligible."""
+    while True:
+        p, iterations = _solve(system, H)
+        norms = np.linalg.norm(p, axis=(1, 2))
+        tail = float(max(norms[0], norms[1])) / float(norms.max())
+        if tail <= HARMONIC_RTOL or H >= MAX_HARMONICS:
+            break
+        # geometric decay |P_k| ~ rate^k: the H that reaches the tolerance, plus two
+        rate = float(norms[1] / norms[H]) ** (1 / (H - 1)) if norms[H] > 0 else 0.0
+        extra = math.log(HARMONIC_RTOL / tail) / math.log(rate) if 0 < rate < 1 else H
+        H = min(H + max(math.ceil(extra) + 2, 4), MAX_HARMONICS)
+    if tail > HARMONIC_RTOL:
+        raise InputError(
+            f"system: the periodic covariance needs more than {MAX_HARMONICS} harmonics "
+            f"(outermost {tail:.2g} of the largest); use method='magnus'"
+        )
+    return p, {"harmonics": H, "iterations": iterations, "tail": tail}
 
 
 def evaluate_harmonics(coefficients: np.ndarray, t: Any) -> np.ndarray:
