@@ -258,12 +258,14 @@ def test_all_modes_is_the_exact_route_and_six_modes_within_their_measured_error(
     model, gust = articulated(20)
     exact = forward_flight_rms(model, gust, 0.3)
     full = forward_flight_rms(model, gust, 0.3, modes=20)
-    assert full.attrs["modes"] == 20 and exact.attrs["modes"] == 20
+    assert full.attrs["modes"] == 20
+    assert exact.attrs["modes"] == 20
     for name in ("rms_deflection", "rms_moment"):
         np.testing.assert_allclose(full[name], exact[name], rtol=1e-12, atol=0)
     # a Galerkin change of coordinates with all modes: the same RMS (measured 3e-15)
     system = forward_flight_system(model, 0.3, modes=20)
-    assert system.n_states == 40 and system.state_names[0] == "q0"
+    assert system.n_states == 40
+    assert system.state_names[0] == "q0"
     six = forward_flight_rms(model, gust, 0.3, modes=6)
     assert six.attrs["modes"] == 6
     moment, got = exact.rms_moment.values, six.rms_moment.values
@@ -282,15 +284,16 @@ def test_no_accuracy_warning_at_40_elements_on_the_packaged_articulated_case():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ds = forward_flight_rms(model, gust, 0.3)
-    assert np.all(np.isfinite(ds.rms_moment)) and ds.attrs["covariance_method"] == "spectral"
+    assert np.all(np.isfinite(ds.rms_moment))
+    assert ds.attrs["covariance_method"] == "spectral"
 
 
 def test_bad_modes_and_covariance_method_name_themselves():
     model = cantilever(4)
     gust = FirstOrder(OMEGA, frequency_unit="rad/s")
-    with pytest.raises(InputError, match="^modes = 0"):
+    with pytest.raises(InputError, match=r"^modes = 0"):
         forward_flight_rms(model, gust, 0.1, modes=0)
-    with pytest.raises(InputError, match="^modes = "):
+    with pytest.raises(InputError, match=r"^modes = "):
         forward_flight_system(model, 0.1, modes=1.5)
-    with pytest.raises(InputError, match="^covariance_method = 'exact'"):
+    with pytest.raises(InputError, match=r"^covariance_method = 'exact'"):
         forward_flight_rms(model, gust, 0.1, covariance_method="exact")

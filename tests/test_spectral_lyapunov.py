@@ -78,11 +78,13 @@ def test_harmonics_are_real_symmetric_and_converged():
     system = random_periodic(0)
     p, info = covariance_harmonics(system)
     H = p.shape[0] // 2
-    assert info["harmonics"] == H and info["tail"] <= 1e-13
+    assert info["harmonics"] == H
+    assert info["tail"] <= 1e-13
     np.testing.assert_allclose(p, np.conj(p[::-1]), atol=1e-15 * np.abs(p).max())
     np.testing.assert_allclose(p, np.swapaxes(p, 1, 2), atol=1e-15 * np.abs(p).max())
     values = evaluate_harmonics(p, np.linspace(0, 2 * np.pi, 7))
-    assert values.dtype == float and values.shape == (7, 4, 4)
+    assert values.dtype == float
+    assert values.shape == (7, 4, 4)
     # the covariance is positive definite along the revolution (B B^T excites all states)
     assert np.linalg.eigvalsh(values).min() > 0
 
@@ -106,5 +108,5 @@ def test_unstable_system_is_refused_with_its_multiplier():
 
 
 def test_bad_method_names_itself():
-    with pytest.raises(InputError, match="^method = 'fast'"):
+    with pytest.raises(InputError, match=r"^method = 'fast'"):
         covariance(random_periodic(0), method="fast")

@@ -58,9 +58,9 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from rotorrandom.blade.modes import MODES
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.flapping.equation import ADVANCE_RATIO
-from rotorrandom.blade.modes import MODES
 from rotorrandom.options import ForwardFlightInput, SolutionRoute, check_option
 from rotorrandom.periodic import PeriodicSystem, covariance
 from rotorrandom.periodic.spectral_lyapunov import CovarianceMethod
