@@ -12,8 +12,9 @@ its blade and its gust) at advance ratio 0.3, as a user calls it:
    error relative to the largest RMS moment, the joints above 1 %, and the
    fewest modes that meet 1 % at every joint;
 3. the previous route, ``covariance_method="magnus"`` (time stepping at the rate of
-   the highest mode), where affordable (10 and 20 elements): its time, the ratio,
-   and the agreement of the two.
+   the highest mode), where affordable (10 and 20 elements, one BLAS thread only:
+   with the default threads on a loaded 2-core machine it took 88 s and 704 s):
+   its time, the ratio, and the agreement of the two.
 
 Each time is the best of a few calls on a fresh model (the periodic solvers cache
 per system; a new call builds a new system). Run at the default BLAS threads and
@@ -66,7 +67,7 @@ def modes_for_one_percent(model, gust, exact) -> int:
     return model.elements
 
 
-def run(label: str) -> None:
+def run(label: str, magnus: bool) -> None:
     built = load_blade_case("articulated").build()
     blade, gust = built.blade, built.gust_spectrum
     print(f"\n== {label} ==")
@@ -91,7 +92,7 @@ def run(label: str) -> None:
         times.append(t_exact)
         line = (f"{m:3d}  {t_exact:9.2f}  {t_modal:11.3f}  {rel.max():19.2e}  {of_max:11.2e}  "
                 f"{int(np.sum(rel > 0.01)):6d}/{rel.size:<3d} {need:11d}")
-        if m in MAGNUS_ELEMENTS:
+        if magnus and m in MAGNUS_ELEMENTS:
             t_mag, mag = timed(
                 lambda m=m: forward_flight_rms(
                     blade.discretize(m), gust, ADVANCE_RATIO, covariance_method="magnus"
@@ -113,9 +114,9 @@ def run(label: str) -> None:
 def main() -> None:
     print(f"forward_flight_rms, articulated case, mu = {ADVANCE_RATIO}; load "
           f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    run("default BLAS threads")
+    run("default BLAS threads", magnus=False)
     with threadpool_limits(limits=1, user_api="blas"):
-        run("one BLAS thread")
+        run("one BLAS thread", magnus=True)
 
 
 if __name__ == "__main__":

@@ -9,7 +9,9 @@ derive from a system is cached once per system in :mod:`rotorrandom.periodic.cac
 
 Modules: ``system`` (the value; imports no solver), ``floquet``, ``harmonic``,
 ``lyapunov``, ``discretization`` (the solvers, which import ``system``),
-``propagation`` (the Magnus / Van Loan step maps), ``cache``. The names below
+``propagation`` (the Magnus / Van Loan step maps), ``spectral_lyapunov`` (the
+periodic Lyapunov equation in the harmonic domain, ``covariance(method="spectral")``,
+for large systems with fast modes), ``cache``. The names below
 are imported lazily (PEP 562), so ``import rotorrandom.periodic.system`` loads
 no solver.
 

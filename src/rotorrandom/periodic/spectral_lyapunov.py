@@ -14,7 +14,9 @@ the periodic part (here A has harmonics up to K, so each P_k meets only
 P_{k-K}..P_{k+K}). It is solved by GMRES on the harmonics, preconditioned
 (left) by the exact inverse of the constant-part operator: with the complex Schur
 form ``A_0 = U T U^H`` computed once, each harmonic's Sylvester equation is one
-triangular solve (LAPACK ``ztrsyl``) in the coordinates ``U^H P conj(U)``. So
+triangular solve (LAPACK ``ztrsyl``) in the coordinates ``U^H P conj(U)``
+(restarted every 30 iterations; memory about 30 (2H+1) n^2 complex numbers at
+most, 0.3 GB for the 80-element blade, where it converges in about 15). So
 every iteration costs ``O(H K n^3)`` (matrix products and triangular solves,
 n the states), the high, fast modes of A_0 are treated exactly (they only enter
 the triangular solves, never a step size), and the number of harmonics H is set
@@ -160,7 +162,7 @@ def _solve(system: Any, harmonics: int) -> tuple[np.ndarray, int]:
 
     x, info = scipy.sparse.linalg.gmres(
         linear, rhs.reshape(-1), x0=rhs.reshape(-1), rtol=SOLVE_RTOL, atol=0.0,
-        restart=60, maxiter=20, callback=count, callback_type="pr_norm",
+        restart=30, maxiter=10, callback=count, callback_type="pr_norm",
     )
     if info != 0:  # pragma: no cover - not met on the packaged cases
         warnings.warn(
@@ -205,19 +207,23 @@ def covariance_harmonics(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
     system = as_periodic_system(system)
 
     def compute() -> tuple[np.ndarray, dict[str, Any]]:
-        exponents = hill_exponents(system, max(system.harmonics, 1))
-        require_stable_multipliers(np.exp(2 * np.pi * exponents))
-        if system.is_constant:
-            a0 = system.a[system.harmonics].real
-            g = _noise_harmonics(system, 0).real
-            p0 = scipy.linalg.solve_continuous_lyapunov(a0, -g[0])
-            return p0[None].astype(complex), {"harmonics": 0, "iterations": 0, "tail": 0.0}
-        H = START_HARMONICS
         limit = 1 if system.n_states < THREADED_STATES else None
         with threadpool_limits(limits=limit, user_api="blas"):
-            return _truncated(system, H)
+            return _stable_solution(system)
 
     return memo(system, ("spectral-lyapunov",), compute)
+
+
+def _stable_solution(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
+    """The stability check, then the solution (constant systems: one Lyapunov solve)."""
+    a0 = system.a[system.harmonics].real
+    if system.is_constant:
+        require_stable_multipliers(np.exp(2 * np.pi * np.linalg.eigvals(a0)))
+        g = _noise_harmonics(system, 0).real
+        p0 = scipy.linalg.solve_continuous_lyapunov(a0, -g[0])
+        return p0[None].astype(complex), {"harmonics": 0, "iterations": 0, "tail": 0.0}
+    require_stable_multipliers(np.exp(2 * np.pi * hill_exponents(system, system.harmonics)))
+    return _truncated(system, START_HARMONICS)
 
 
 def _truncated(system: Any, H: int) -> tuple[np.ndarray, dict[str, Any]]:
