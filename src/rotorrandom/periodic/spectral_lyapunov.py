@@ -38,9 +38,11 @@ truncated at the K harmonics of A
 depend on the highest mode either (measured on the 8-element blade at mu = 0.3:
 the largest real part within 5e-7 of the Floquet multipliers' one).
 
-BLAS runs on one thread for systems of fewer than ``THREADED_STATES`` states,
-where more threads only add overhead (measured: 7x slower at 21 states with two
-threads on a shared 2-core machine), and with the library's threads above.
+BLAS runs on one thread (``threadpoolctl``): the work is many products of
+n x n matrices, where threads gain at most 2x on a quiet 2-core machine and lose
+up to 10x on a busy one (measured, benchmarks/bench_forward_flight.py: the
+80-element blade 15 s on one thread, 18 s with two on a quiet machine and 146 s
+with two beside other work).
 """
 
 from __future__ import annotations
@@ -69,8 +71,6 @@ CovarianceMethod = Literal["magnus", "spectral"]
 HARMONIC_RTOL = 1e-13
 #: Relative residual of the preconditioned GMRES solve.
 SOLVE_RTOL = 1e-13
-#: Fewer states than this: BLAS limited to one thread (threads cost more than they give).
-THREADED_STATES = 64
 #: Starting and largest number H of harmonics of P.
 START_HARMONICS = 20
 MAX_HARMONICS = 128
@@ -207,8 +207,7 @@ def covariance_harmonics(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
     system = as_periodic_system(system)
 
     def compute() -> tuple[np.ndarray, dict[str, Any]]:
-        limit = 1 if system.n_states < THREADED_STATES else None
-        with threadpool_limits(limits=limit, user_api="blas"):
+        with threadpool_limits(limits=1, user_api="blas"):
             return _stable_solution(system)
 
     return memo(system, ("spectral-lyapunov",), compute)
