@@ -358,9 +358,13 @@ def forward_flight_rms(
         trapezoidal, spectrally accurate).
     modes : int, optional
         Keep the first N hover normal modes (see :func:`forward_flight_system`);
-        default all (exact to the model). Measured for the packaged articulated
-        blade at mu = 0.3 (benchmarks/bench_forward_flight.py): 6 modes give the
-        RMS moments within about 1 % of all modes.
+        default all (exact to the model). The discarded modes' quasi-static
+        response enters the outputs (mode acceleration). Measured for the
+        packaged articulated blade at mu = 0.3 (benchmarks/bench_forward_flight.py):
+        6 modes give the RMS deflections to 1.2e-5 and the RMS moments within 0.3 %
+        of the largest moment at 10-80 elements, but at the outermost joints (below
+        a fifth of the largest moment) up to 2 % (20 elements), 4 % (40), 5.6 % (80)
+        of the local value; 1 % at every joint takes 8, 12, 16 modes.
     covariance_method : {"spectral", "magnus"}
         The route of :func:`rotorrandom.periodic.covariance`: ``"spectral"``
         (default, harmonic domain) or ``"magnus"`` (time stepping, the reference
