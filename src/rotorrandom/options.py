@@ -28,6 +28,8 @@ __all__ = [
     "BendingMethod",
     "CaseKindName",
     "Correlation",
+    "CovarianceMethod",
+    "Estimator",
     "Factorization",
     "FlappingMethod",
     "FlappingSweepMethod",
@@ -36,10 +38,12 @@ __all__ = [
     "GustComponent",
     "GustSpectrum",
     "IdentificationMethod",
+    "MeanSquareRoute",
     "Noise",
     "RecordFormat",
     "Repair",
     "RootCondition",
+    "Sides",
     "SolutionRoute",
     "TailRule",
     "TeeterMethod",
@@ -60,10 +64,16 @@ TeeterMethod = Literal["harmonic", "constant", "averaged"]
 """Teeter-rotor models: exact periodic, periodic left side dropped, all averaged."""
 IdentificationMethod = Literal["harmonic", "constant", "report", "averaged"]
 """Models of the airload inference (Section 5.1)."""
+CovarianceMethod = Literal["magnus", "spectral"]
+"""Periodic Lyapunov routes: Magnus propagation in time, or the harmonic-domain solve."""
+MeanSquareRoute = Literal["periodic-lyapunov", "quadrature"]
+"""Routes of bending_response's mean squares: exact covariance or spectral quadrature."""
 SolutionRoute = Literal["periodic-lyapunov", "harmonic-transfer", "quadrature", "monte-carlo"]
 """How a mean square was obtained: the words of the results' ``method`` / ``route`` attributes."""
 
 # ----------------------------------------------------------------------------- models
+Sides = Literal["two", "one"]
+"""Sides of a tabulated spectrum: two-sided, or one-sided (folded onto omega >= 0)."""
 Correlation = Literal["full", "exponential", "von-karman"]
 """Spanwise correlation of the gust between blade elements."""
 GustSpectrum = Literal["first-order", "dryden", "von-karman"]
@@ -92,6 +102,8 @@ TailRule = Literal["zero", "power"]
 # ----------------------------------------------------------------------------- files
 CaseKindName = Literal["sweep", "blade", "rig"]
 """Kinds of case file (:mod:`rotorrandom.cases.kinds`)."""
+Estimator = Literal["unbiased", "biased"]
+"""Correlation-function estimators (eq. 2.1.13)."""
 # ----------------------------------------------------------------------------- records
 Repair = Literal["none", "interpolate-gaps"]
 """What to do with gaps and NaN runs in a record."""

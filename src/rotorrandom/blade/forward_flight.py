@@ -61,9 +61,13 @@ import xarray as xr
 from rotorrandom.blade.modes import MODES
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.flapping.equation import ADVANCE_RATIO
-from rotorrandom.options import ForwardFlightInput, SolutionRoute, check_option
+from rotorrandom.options import (
+    CovarianceMethod,
+    ForwardFlightInput,
+    SolutionRoute,
+    check_option,
+)
 from rotorrandom.periodic import PeriodicSystem, covariance
-from rotorrandom.periodic.spectral_lyapunov import CovarianceMethod
 from rotorrandom.quantities import check_integer
 
 __all__ = ["forward_flight_rms", "forward_flight_system"]

@@ -7,7 +7,6 @@ unbiased or biased, in ``O(N log N)``.
 from __future__ import annotations
 
 import math
-from typing import Literal
 
 import numpy as np
 import scipy.fft
@@ -15,12 +14,11 @@ import xarray as xr
 
 from rotorrandom.errors import InputError, RecordError
 from rotorrandom.estimation._records import _check_rate, _check_record
-from rotorrandom.options import check_option
+from rotorrandom.options import Estimator, check_option
 from rotorrandom.quantities import check_number
 
 __all__ = ["correlation"]
 
-Estimator = Literal["unbiased", "biased"]  # TODO(options): not in rotorrandom.options
 """Normalisation of the correlation estimate: ``1/(N - |k|)`` or ``1/N``."""
 
 

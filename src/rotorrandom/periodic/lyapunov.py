@@ -25,7 +25,7 @@ import scipy.linalg
 import xarray as xr
 
 from rotorrandom.errors import InputError
-from rotorrandom.options import Noise, check_option
+from rotorrandom.options import CovarianceMethod, Noise, check_option
 from rotorrandom.periodic.cache import memo
 from rotorrandom.periodic.floquet import require_stable
 from rotorrandom.periodic.propagation import (
@@ -35,7 +35,6 @@ from rotorrandom.periodic.propagation import (
     reduce_sequence,
 )
 from rotorrandom.periodic.spectral_lyapunov import (
-    CovarianceMethod,
     covariance_harmonics,
     evaluate_harmonics,
 )

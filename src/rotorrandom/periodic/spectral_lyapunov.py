@@ -49,23 +49,21 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import scipy.linalg
 import scipy.sparse.linalg
-from threadpoolctl import threadpool_limits
 
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.periodic.cache import memo
 from rotorrandom.periodic.floquet import require_stable_multipliers
 from rotorrandom.periodic.harmonic import hill_exponents
 from rotorrandom.periodic.system import as_periodic_system
+from rotorrandom.threads import one_blas_thread
 
-__all__ = ["CovarianceMethod", "covariance_harmonics", "evaluate_harmonics"]
+__all__ = ["covariance_harmonics", "evaluate_harmonics"]
 
-#: Routes of :func:`rotorrandom.periodic.covariance`. TODO(options): move to options.py.
-CovarianceMethod = Literal["magnus", "spectral"]
 
 #: Accepted size of the outermost kept harmonics of P relative to the largest one.
 HARMONIC_RTOL = 1e-13
@@ -207,7 +205,7 @@ def covariance_harmonics(system: Any) -> tuple[np.ndarray, dict[str, Any]]:
     system = as_periodic_system(system)
 
     def compute() -> tuple[np.ndarray, dict[str, Any]]:
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             return _stable_solution(system)
 
     return memo(system, ("spectral-lyapunov",), compute)

@@ -21,7 +21,7 @@ for chosen ones, so memory stays ``O(n m)`` unless whole matrices are asked for.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -29,7 +29,7 @@ import xarray as xr
 from rotorrandom.blade.definition import STATION
 from rotorrandom.errors import InputError, UnstableSystemError
 from rotorrandom.loads import check_cross_spectral_matrix
-from rotorrandom.options import BendingMethod, check_option
+from rotorrandom.options import BendingMethod, MeanSquareRoute, check_option
 from rotorrandom.quantities import Quantity
 from rotorrandom.response.admittance import Admittance
 from rotorrandom.response.grid import GRID_RTOL, frequency_grid
@@ -48,11 +48,10 @@ from rotorrandom.threads import one_blas_thread
 from rotorrandom.units import DIMENSIONLESS, frequency_attrs, power
 from rotorrandom.units import spectrum_attrs as _spectrum_attrs
 
-__all__ = ["METHODS", "OMEGA_MAX_PER_REV", "MeanSquareRoute", "bending_response", "default_grid"]
+__all__ = ["METHODS", "OMEGA_MAX_PER_REV", "bending_response", "default_grid"]
 
 #: The routes ``bending_response(mean_square=...)`` can be asked for: the words of
 #: :data:`rotorrandom.options.SolutionRoute` that apply to a constant system.
-MeanSquareRoute = Literal["periodic-lyapunov", "quadrature"]  # TODO(options)
 
 #: The solver class of each word of :data:`rotorrandom.options.BendingMethod`, by its
 #: ``name`` (``tests/test_studies_bending.py`` checks that the two hold the same words).

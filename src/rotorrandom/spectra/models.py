@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from typing import Literal
 
 import numpy as np
 import scipy.optimize
 
 from rotorrandom.errors import InputError
-from rotorrandom.options import FrequencyUnit, GustComponent, TailRule, check_option
+from rotorrandom.options import FrequencyUnit, GustComponent, Sides, TailRule, check_option
 from rotorrandom.quantities import Quantity, check_integer, check_number
 from rotorrandom.spectra._checks import _omega_array
 from rotorrandom.spectra.base import Spectrum
@@ -33,7 +32,6 @@ BANDWIDTH = Quantity(
     "bandwidth", "1", minimum=0.0, minimum_open=True, description="first-order bandwidth b"
 )
 
-Sides = Literal["two", "one"]  # TODO(options): not in rotorrandom.options
 """Whether tabulated values are two-sided ``S(omega)`` or one-sided ``G = 2 S``."""
 
 
