@@ -29,16 +29,8 @@ import scipy.linalg
 import xarray as xr
 
 from rotorrandom.errors import InputError, UnstableSystemError
+from rotorrandom.response import statistics
 from rotorrandom.response.modal import RealModes
-from rotorrandom.response.statistics import (
-    OUTPUT_UNITS,
-    add_statistics,
-    check_levels,
-    check_model,
-    crossing_rate_unit,
-    empty_result,
-    output_matrices,
-)
 from rotorrandom.threads import one_blas_thread
 
 __all__ = ["augmented_system", "bending_rms", "output_covariances"]
@@ -76,7 +68,7 @@ def augmented_system(
         ``y = deflection_map @ z[:N]`` (``Phi Lambda^-1``) and
         ``y' = velocity_map @ z[N:2N]`` (``Phi``).
     """
-    m = check_model(model)
+    m = statistics.check_model(model)
     factor = getattr(loads, "input_factor", None)
     if factor is None:
         raise InputError(
@@ -205,17 +197,19 @@ def bending_rms(model: Any, loads: Any, levels: tuple[float, ...] = (1.0, 2.0, 3
     UnstableSystemError
         When the blade-plus-filter system is not asymptotically stable.
     """
-    m = check_model(model)
-    levels_arr = check_levels(levels)
-    outputs = output_matrices(model)
+    m = statistics.check_model(model)
+    levels_arr = statistics.check_levels(levels)
+    outputs = statistics.output_matrices(model)
     cov, cov_rate, _, states = output_covariances(model, loads, [np.eye(m), *outputs.values()])
     unit = getattr(loads, "frequency_unit", "rad/s")
-    rate_unit = crossing_rate_unit(unit)
-    ds = empty_result(model, m, outputs, levels_arr)
+    rate_unit = statistics.crossing_rate_unit(unit)
+    ds = statistics.empty_result(model, m, outputs, levels_arr)
     for i, key in enumerate(["deflection", *outputs]):
         dims = ("station", "station2") if key == "deflection" else ("joint", "joint2")
-        add_statistics(ds, key, dims, cov[i], cov_rate[i], OUTPUT_UNITS[key], levels_arr,
-                       rate_unit)
+        unit_of = statistics.OUTPUT_UNITS[key]
+        statistics.add_statistics(
+            ds, key, dims, cov[i], cov_rate[i], unit_of, levels_arr, rate_unit
+        )
     ds.attrs.update(
         method="periodic-lyapunov",  # options.SolutionRoute: the constant-system case
         route="periodic-lyapunov",
