@@ -34,6 +34,11 @@ _current_run: list[str] = []  # the run of thread_comparison under way, if any
 _records: dict[str, dict[str, float]] = {}  # label -> {run: seconds}
 
 
+def current_run() -> str | None:
+    """The run of :func:`thread_comparison` under way (``"default"`` or ``"one"``), if any."""
+    return _current_run[0] if _current_run else None
+
+
 def record(label: str, seconds: float) -> None:
     """Note a timing of the package's own work for :func:`thread_comparison`'s table."""
     if _current_run:

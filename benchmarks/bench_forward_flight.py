@@ -17,10 +17,13 @@ its blade and its gust) at advance ratio 0.3, as a user calls it:
    its time, the ratio, and the agreement of the two.
 
 Each time is the best of a few calls on a fresh model (the periodic solvers cache
-per system; a new call builds a new system). Run at the default BLAS threads and
-again with one BLAS thread (``threadpoolctl``), both in this run.
+per system; a new call builds a new system). :func:`_timing.thread_comparison` runs
+the whole benchmark at the default BLAS threads and again with one, each beside a busy
+process it starts, and prints the ratios of the labelled timings. The Magnus route is
+timed in the one-thread run only (with default threads it is the slow route the
+issue measured).
 
-Run: ``PYTHONPATH=src .venv/bin/python benchmarks/bench_forward_flight.py``.
+Run: ``python -m benchmarks`` or ``.venv/bin/python benchmarks/bench_forward_flight.py``.
 """
 
 from __future__ import annotations
@@ -29,8 +32,8 @@ import os
 import time
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
+from _timing import current_run, record, thread_comparison
 from rotorrandom.blade import forward_flight_rms
 from rotorrandom.cases.bending import load_blade_case
 
@@ -85,6 +88,8 @@ def run(label: str, magnus: bool) -> None:
 
         t_exact, ref = timed(exact, repeat)
         t_modal, trunc = timed(modal, 3)
+        record(f"forward_flight_rms exact, {m} elements", t_exact)
+        record(f"forward_flight_rms modes=6, {m} elements", t_modal)
         rel = relative_errors(trunc.rms_moment, ref.rms_moment)
         moment = ref.rms_moment.values
         of_max = float(np.max(np.abs(trunc.rms_moment.values - moment)) / moment.max())
@@ -112,12 +117,11 @@ def run(label: str, magnus: bool) -> None:
 
 
 def main() -> None:
+    label = current_run() or "this run"
     print(f"forward_flight_rms, articulated case, mu = {ADVANCE_RATIO}; load "
           f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    run("default BLAS threads", magnus=False)
-    with threadpool_limits(limits=1, user_api="blas"):
-        run("one BLAS thread", magnus=True)
+    run(f"{label} BLAS threads", magnus=label == "one")
 
 
 if __name__ == "__main__":
-    main()
+    thread_comparison(main, "bench_forward_flight")
