@@ -28,8 +28,8 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+import rotorrandom.response.statistics as statistics
 from rotorrandom.errors import InputError, UnstableSystemError
-from rotorrandom.response import statistics
 from rotorrandom.response.modal import RealModes
 from rotorrandom.threads import one_blas_thread
 
