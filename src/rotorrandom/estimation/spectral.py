@@ -34,7 +34,7 @@ from rotorrandom.quantities import check_integer, check_number
 
 __all__ = ["WelchOptions", "coherence", "csd", "effective_averages", "psd"]
 
-Detrend = Literal["constant", "linear", False]  # TODO(options): not in rotorrandom.options
+Detrend = Literal["constant", "linear", False]  # scipy.signal's words, False among them
 """Per-segment detrending of scipy.signal.welch (``False``: none)."""
 
 

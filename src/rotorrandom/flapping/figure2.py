@@ -39,7 +39,7 @@ __all__ = [
     "stability_boundary",
 ]
 
-# TODO(options): the panels of report Figure 2 (a vocabulary of this study only)
+# the panels of report Figure 2: a vocabulary of this study only, so it stays here
 Figure2Panel = Literal["a", "b", "c", "d"]
 """Panels of report Figure 2."""
 
