@@ -269,14 +269,26 @@ def test_all_modes_is_the_exact_route_and_six_modes_within_their_measured_error(
     six = forward_flight_rms(model, gust, 0.3, modes=6)
     assert six.attrs["modes"] == 6
     moment, got = exact.rms_moment.values, six.rms_moment.values
-    inner = slice(1, -2)  # the hinge moment is zero; the two outermost joints below 0.3 max
-    # measured (bench_forward_flight): deflections 1.2e-5; moments 0.3 % on the inner
-    # joints, 0.7 % and 2.2 % at the two outermost (0.29 and 0.09 of the largest moment)
-    np.testing.assert_allclose(got[inner], moment[inner], rtol=0.005)
-    np.testing.assert_allclose(got, moment, rtol=0, atol=0.003 * moment.max())
+    joints = slice(1, None)  # the hinge moment is zero
+    # measured: deflections 1.2e-5; moments 3.3e-4 at every joint, the outermost
+    # (0.09 of the largest moment) included (2.2 % without the resonant correction)
+    np.testing.assert_allclose(got[joints], moment[joints], rtol=1e-3)
     np.testing.assert_allclose(six.rms_deflection, exact.rms_deflection, rtol=3e-5)
-    # and the truncation is not trivially exact: the static correction matters
-    assert np.abs(got - moment).max() > 1e-4 * moment.max()
+    # over the azimuth (periodic coupling of the discarded modes neglected): 1.1 %
+    np.testing.assert_allclose(
+        six.rms_moment_by_azimuth[:, joints], exact.rms_moment_by_azimuth[:, joints], rtol=0.02
+    )
+    # and the truncation is not trivially exact
+    assert np.abs(got - moment).max() > 1e-5 * moment.max()
+
+
+def test_six_modes_meet_the_outermost_joint_only_with_the_resonant_correction():
+    # the outermost joint of the 40-element blade: 4.1 % from the quasi-static
+    # (mode-acceleration) correction alone, 3.9e-4 with the resonant variance added
+    model, gust = articulated(40)
+    exact = forward_flight_rms(model, gust, 0.3).rms_moment.values
+    six = forward_flight_rms(model, gust, 0.3, modes=6).rms_moment.values
+    np.testing.assert_allclose(six[1:], exact[1:], rtol=1e-3)
 
 
 def test_no_accuracy_warning_at_40_elements_on_the_packaged_articulated_case():

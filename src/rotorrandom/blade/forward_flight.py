@@ -56,6 +56,7 @@ import warnings
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 import xarray as xr
 
 from rotorrandom.blade.modes import MODES
@@ -261,20 +262,9 @@ def _balanced(system: PeriodicSystem, model: Any, modes: int | None = None) -> P
     covariance the moments depend on and bounds ||A|| by the highest frequency in
     per rev instead of its square (fewer Magnus sub-steps).
     """
-    freq, shapes = model.normal_modes()
-    nu = np.asarray(freq, dtype=float) / float(model.rotor_speed)
-    if not np.all(nu > 0):
-        raise InputError("model.stiffness: has a zero natural frequency (rigid mode); no RMS")
-    mass = np.asarray(model.element_mass, dtype=float)
-    m = mass.size
+    m = np.asarray(model.element_mass).size
     n = m if modes is None else min(int(modes), m)
-    shapes, nu = shapes[:, :n], nu[:n]
-    t = np.zeros((2 * m, 2 * n))
-    t[:m, :n] = shapes / nu
-    t[m:, n:] = shapes
-    t_inv = np.zeros((2 * n, 2 * m))
-    t_inv[:n, :m] = nu[:, None] * (shapes.T * mass)
-    t_inv[n:, m:] = shapes.T * mass
+    t, t_inv = _modal_transform(model, slice(0, n))
     c, d = system.c @ t, system.d
     if n < m:
         c, d = _static_correction(system, model, t, n)
@@ -287,6 +277,88 @@ def _balanced(system: PeriodicSystem, model: Any, modes: int | None = None) -> P
         input_names=system.input_names,
         output_names=system.output_names,
     )
+
+
+def _modal_transform(model: Any, kept: slice) -> tuple[np.ndarray, np.ndarray]:
+    """``x = t z``, ``z = t_inv x``: ``[y, y']`` and ``[nu eta, eta']`` of the modes ``kept``."""
+    freq, shapes = model.normal_modes()
+    nu = np.asarray(freq, dtype=float) / float(model.rotor_speed)
+    if not np.all(nu > 0):
+        raise InputError("model.stiffness: has a zero natural frequency (rigid mode); no RMS")
+    mass = np.asarray(model.element_mass, dtype=float)
+    m = mass.size
+    shapes, nu = shapes[:, kept], nu[kept]
+    n = nu.size
+    t = np.zeros((2 * m, 2 * n))
+    t[:m, :n] = shapes / nu
+    t[m:, n:] = shapes
+    t_inv = np.zeros((2 * n, 2 * m))
+    t_inv[:n, :m] = nu[:, None] * (shapes.T * mass)
+    t_inv[n:, m:] = shapes.T * mass
+    return t, t_inv
+
+
+def _resonant_correction(
+    system: PeriodicSystem, model: Any, n: int, gust: Any, azimuth: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Output variance of the discarded modes' resonant response: (mean, by azimuth).
+
+    The mode-acceleration outputs (:func:`_static_correction`) give the modes
+    above N their quasi-static response only. Under a gust spectrum falling as
+    1/omega^2 (first-order filter) their resonant response is of the same order
+    at the outermost joints: the variance ratio is about the gust bandwidth over
+    the modal damping (both per rev). It is added here as the variance of
+
+        z' = A_h z + B_h(psi) w,   e = C_h z + C_h A_h^-1 B_h(psi) w,
+
+    the discarded modes (scaled modal coordinates) with their time-invariant
+    (hover, mean) coefficients A_h, driven by the gust through the periodic B_h,
+    minus their quasi-static response: the dynamic remainder that the
+    mode-acceleration method leaves out (Craig & Kurdila 2006, sec. 14.3). A
+    departure of this package, measured against the exact route (tests): the
+    coupling of the discarded modes with the kept ones and the periodic part of
+    A_h are neglected, and e is taken uncorrelated with the reduced response (its
+    content lies near the discarded frequencies, far above the gust band).
+    Exact for this LTI part: with ``B_h = sum_k B_k e^{ik psi}``, ``z = sum_k
+    e^{ik psi} z_k`` with stationary ``z_k' = (A_h - ik) z_k + B_k w``, all driven
+    by the one gust filter (a_f, b_f, c_f, d_f), so the covariance over the
+    revolution is ``sum_{k,l} C_k X_kl C_l^H e^{i(k-l) psi}`` with the Sylvester
+    solutions ``A_k X_kl + X_kl A_l^H + G_k G_l^H = 0`` of the cascades
+    [filter, z_k].
+    """
+    m = system.n_states // 2
+    t, t_inv = _modal_transform(model, slice(n, m))
+    K = system.harmonics
+    a_h = (t_inv @ system.a[K] @ t).real
+    b_h = t_inv @ system.b
+    c_h = (system.c[K] @ t).real
+    a_f, b_f, c_f, d_f = (
+        np.atleast_2d(np.asarray(getattr(gust, k), dtype=float)) for k in ("a", "b", "c", "d")
+    )
+    n_f, n_h = a_f.shape[0], a_h.shape[0]
+    static = c_h @ np.linalg.solve(a_h, np.eye(n_h))
+    blocks = []
+    for k in range(b_h.shape[0]):
+        if not np.any(b_h[k]):
+            continue
+        a_k = np.zeros((n_f + n_h, n_f + n_h), dtype=complex)
+        a_k[:n_f, :n_f] = a_f
+        a_k[n_f:, :n_f] = b_h[k] @ c_f
+        a_k[n_f:, n_f:] = a_h - 1j * (k - K) * np.eye(n_h)
+        g_k = np.concatenate([b_f, b_h[k] @ d_f])
+        c_k = np.concatenate([static @ b_h[k] @ c_f, c_h], axis=1)
+        blocks.append((k - K, a_k, g_k, c_k))
+    mean = np.zeros(c_h.shape[0])
+    by_azimuth = np.zeros((azimuth.size, c_h.shape[0]))
+    for i, (k, a_k, g_k, c_k) in enumerate(blocks):
+        for l, a_l, g_l, c_l in blocks[i:]:  # X_lk = X_kl^H: each pair once
+            x = scipy.linalg.solve_sylvester(a_k, a_l.conj().T, -g_k @ g_l.conj().T)
+            var = np.einsum("ij,jk,ik->i", c_k, x, c_l.conj())
+            weight = 1.0 if k == l else 2.0
+            by_azimuth += weight * (np.exp(1j * (k - l) * azimuth)[:, None] * var).real
+            if k == l:
+                mean += var.real
+    return mean, by_azimuth
 
 
 def _static_correction(
@@ -362,13 +434,18 @@ def forward_flight_rms(
         trapezoidal, spectrally accurate).
     modes : int, optional
         Keep the first N hover normal modes (see :func:`forward_flight_system`);
-        default all (exact to the model). The discarded modes' quasi-static
-        response enters the outputs (mode acceleration). Measured for the
-        packaged articulated blade at mu = 0.3 (benchmarks/bench_forward_flight.py):
-        6 modes give the RMS deflections to 1.2e-5 and the RMS moments within 0.3 %
-        of the largest moment at 10-80 elements, but at the outermost joints (below
-        a fifth of the largest moment) up to 2 % (20 elements), 4 % (40), 5.6 % (80)
-        of the local value; 1 % at every joint takes 8, 12, 16 modes.
+        default all (exact to the model). The discarded modes enter twice: their
+        quasi-static response in the outputs (mode acceleration), and the variance
+        of their resonant response (dynamic minus quasi-static, with their hover
+        coefficients and the periodic gust input; modal truncation augmentation,
+        :func:`_resonant_correction`), which dominates the error at the outermost
+        joints under a gust spectrum falling as 1/omega^2. Measured for the
+        packaged articulated blade at mu = 0.3 against the exact route: 6 modes give
+        the RMS deflections to 1.2e-5 and the RMS moments within 0.02 % (10
+        elements), 0.033 % (20), 0.039 % (40), 0.041 % (80) at every joint
+        (without the resonant part 0.46 %, 2.2 %, 4.1 %, 5.6 % at the outermost
+        joint); the RMS moment over the azimuth within 1.1 % (20 elements), 2.0 %
+        (40), 2.6 % (80), its periodic coupling being neglected.
     covariance_method : {"spectral", "magnus"}
         The route of :func:`rotorrandom.periodic.covariance`: ``"spectral"``
         (default, harmonic domain) or ``"magnus"`` (time stepping, the reference
@@ -415,9 +492,15 @@ def forward_flight_rms(
     reduced = _balanced(system, model, modes)
     cov = covariance(reduced.series([gust]), steps=steps, method=covariance_method)
     m = system.n_states // 2
-    mean = np.sqrt(np.clip(cov.mean_output_variance.values, 0.0, None))
-    by_azimuth = np.sqrt(np.clip(cov.output_variance.values, 0.0, None))
+    mean_variance = cov.mean_output_variance.values
+    variance = cov.output_variance.values
     azimuth = np.asarray(cov.azimuth.values, dtype=float)
+    kept = reduced.n_states // 2
+    if kept < m:
+        extra_mean, extra = _resonant_correction(system, model, kept, gust, azimuth)
+        mean_variance, variance = mean_variance + extra_mean, variance + extra
+    mean = np.sqrt(np.clip(mean_variance, 0.0, None))
+    by_azimuth = np.sqrt(np.clip(variance, 0.0, None))
     station = np.asarray(model.positions, dtype=float)
     joint = np.asarray(model.joint_positions, dtype=float)
     ds = xr.Dataset(
