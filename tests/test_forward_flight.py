@@ -291,6 +291,15 @@ def test_six_modes_meet_the_outermost_joint_only_with_the_resonant_correction():
     np.testing.assert_allclose(six[1:], exact[1:], rtol=1e-3)
 
 
+def test_six_modes_with_a_second_order_gust_filter():
+    # Dryden: a double pole, so the filter matrix is not diagonalisable (measured 6.5e-4)
+    model, _ = articulated(20)
+    gust = Dryden(1.0, 100.0, 50.0)
+    exact = forward_flight_rms(model, gust, 0.3).rms_moment.values
+    six = forward_flight_rms(model, gust, 0.3, modes=6).rms_moment.values
+    np.testing.assert_allclose(six[1:], exact[1:], rtol=2e-3)
+
+
 def test_no_accuracy_warning_at_40_elements_on_the_packaged_articulated_case():
     model, gust = articulated(40)
     with warnings.catch_warnings():

@@ -324,7 +324,8 @@ def _resonant_correction(
     by the one gust filter (a_f, b_f, c_f, d_f), so the covariance over the
     revolution is ``sum_{k,l} C_k X_kl C_l^H e^{i(k-l) psi}`` with the Sylvester
     solutions ``A_k X_kl + X_kl A_l^H + G_k G_l^H = 0`` of the cascades
-    [filter, z_k].
+    [filter, z_k], solved block by block in the eigenvectors of A_h (elementwise
+    for the z-z block; O(m^3) in all, one eigendecomposition).
     """
     m = system.n_states // 2
     t, t_inv = _modal_transform(model, slice(n, m))
@@ -337,23 +338,34 @@ def _resonant_correction(
     )
     n_f, n_h = a_f.shape[0], a_h.shape[0]
     static = c_h @ np.linalg.solve(a_h, np.eye(n_h))
+    lam, vec = np.linalg.eig(a_h)  # the Sylvester equations of z become elementwise
+    vec_inv = np.linalg.inv(vec)
+    u = c_h @ vec
+    s = scipy.linalg.solve_continuous_lyapunov(a_f, -(b_f @ b_f.T))  # the filter state
     blocks = []
     for k in range(b_h.shape[0]):
         if not np.any(b_h[k]):
             continue
-        a_k = np.zeros((n_f + n_h, n_f + n_h), dtype=complex)
-        a_k[:n_f, :n_f] = a_f
-        a_k[n_f:, :n_f] = b_h[k] @ c_f
-        a_k[n_f:, n_f:] = a_h - 1j * (k - K) * np.eye(n_h)
-        g_k = np.concatenate([b_f, b_h[k] @ d_f])
-        c_k = np.concatenate([static @ b_h[k] @ c_f, c_h], axis=1)
-        blocks.append((k - K, a_k, g_k, c_k))
+        shift = lam - 1j * (k - K)
+        b_t = vec_inv @ b_h[k]
+        # Z = E[z_k s^T]: (A_h - ik) Z + Z a_f^T + B_k (c_f S + d_f b_f^T) = 0, row by row
+        rhs = b_t @ (c_f @ s + d_f @ b_f.T)
+        rows = shift[:, None, None] * np.eye(n_f) + a_f  # (Z row) @ rows.T = -(rhs row)
+        z_t = -np.linalg.solve(rows, rhs[:, :, None])[:, :, 0]
+        blocks.append((k - K, shift, b_t, z_t, static @ b_h[k] @ c_f))
     mean = np.zeros(c_h.shape[0])
     by_azimuth = np.zeros((azimuth.size, c_h.shape[0]))
-    for i, (k, a_k, g_k, c_k) in enumerate(blocks):
-        for l, a_l, g_l, c_l in blocks[i:]:  # X_lk = X_kl^H: each pair once
-            x = scipy.linalg.solve_sylvester(a_k, a_l.conj().T, -g_k @ g_l.conj().T)
-            var = np.einsum("ij,jk,ik->i", c_k, x, c_l.conj())
+    for i, (k, shift_k, b_k, z_k, d_k) in enumerate(blocks):
+        for l, shift_l, b_l, z_l, d_l in blocks[i:]:  # E[e_l e_k^H] = conj: each pair once
+            forcing = (b_k @ (c_f @ z_l.conj().T) + (z_k @ c_f.T) @ b_l.conj().T
+                       + b_k @ (d_f @ d_f.T) @ b_l.conj().T)
+            x = -forcing / (shift_k[:, None] + shift_l.conj()[None, :])
+            var = (
+                np.einsum("pi,ij,pj->p", d_k, s, d_l.conj())
+                + np.einsum("pi,pi->p", d_k, (u @ z_l).conj())
+                + np.einsum("pi,pi->p", u @ z_k, d_l.conj())
+                + np.einsum("pj,pj->p", u @ x, u.conj())
+            )
             weight = 1.0 if k == l else 2.0
             by_azimuth += weight * (np.exp(1j * (k - l) * azimuth)[:, None] * var).real
             if k == l:
