@@ -6,8 +6,8 @@ its blade and its gust) at advance ratio 0.3, as a user calls it:
 1. the exact route (all modes, the harmonic-domain periodic Lyapunov equation,
    the default) at 10, 20, 40, 80 elements, and the cost exponent in m fitted
    over 10-80 elements (targets: 40 elements < 5 s, 80 < 60 s);
-2. the modal route with 6 hover modes (``modes=6``, with the static correction
-   of the discarded modes): its time and its largest relative error in the RMS
+2. the modal route with 6 hover modes (``modes=6``, with the quasi-static and
+   resonant corrections of the discarded modes): its time and its largest relative error in the RMS
    joint moment over the joints against the exact route (target 1 %), the same
    error relative to the largest RMS moment, the joints above 1 %, and the
    fewest modes that meet 1 % at every joint;
