@@ -70,6 +70,7 @@ from rotorrandom.options import (
 )
 from rotorrandom.periodic import PeriodicSystem, covariance
 from rotorrandom.quantities import check_integer
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["forward_flight_rms", "forward_flight_system"]
 
@@ -406,6 +407,7 @@ def _static_correction(
     return c, d
 
 
+@one_blas_thread()  # small dense algebra (modal corrections, 2m-state blocks): see threads.py
 def forward_flight_rms(
     model: Any,
     gust_spectrum: Any,
