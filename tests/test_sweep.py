@@ -362,14 +362,13 @@ def test_sweep_command_takes_the_packaged_sweep_by_name(tmp_path):
 
 
 def _thread_report(dask_worker=None) -> dict:
-    """On a worker: its pools' thread limits, its thread variables and task threads
+    """On a worker: its pools' thread limits and task threads
     (``dask_worker`` is passed by ``client.run``; a task finds its worker)."""
     from distributed import get_worker
     from threadpoolctl import threadpool_info
 
     return {
         "pools": {lib["num_threads"] for lib in threadpool_info()},
-        "env": {k: os.environ.get(k) for k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")},
         "task_threads": (dask_worker or get_worker()).state.nthreads,
     }
 
@@ -393,6 +392,5 @@ def test_local_cluster_threads_times_workers_fit_the_cores(monkeypatch):
     for report in [*by_run.values(), *by_task]:
         assert report["task_threads"] == 1
         assert report["pools"] == {expected}
-        assert report["env"] == dict.fromkeys(before, str(expected))
         assert report["task_threads"] * max(report["pools"]) * workers <= max(_cores(), workers)
     assert {k: os.environ.get(k) for k in before} == before

@@ -9,10 +9,10 @@ exactly the points that finished and a rerun computes only the rest.
 
 Threads: the LocalCluster's never exceed the cores. Each worker runs one task at
 a time and its BLAS and OpenMP pools are limited to ``cores // workers`` threads
-(at least one) by a worker plugin (:class:`WorkerThreadLimits`, threadpoolctl)
-and by the thread variables of the workers' own environment; the calling
-process's environment is left as it was (dask's default would write
-``OMP_NUM_THREADS`` and friends into it before spawning the workers).
+(at least one) by a worker plugin (:class:`WorkerThreadLimits`, threadpoolctl).
+No thread-count variable is set anywhere: dask's default would write
+``OMP_NUM_THREADS`` and friends into the calling process's environment before
+spawning the workers, and the runner keeps them out.
 
 Failures:
 
@@ -51,7 +51,7 @@ from rotorrandom.sweep.store import SweepStore, error_dataset
 
 __all__ = ["SweepRun", "WorkerThreadLimits", "compute_point", "dask_client", "run_sweep"]
 
-#: Thread-pool variables a worker process gets (its own environment only).
+#: Thread-pool variables dask would write into the calling process (kept out).
 _THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
@@ -137,7 +137,7 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
         raise InputError(f"workers = {workers!r}: allowed is an integer >= 1 for a LocalCluster")
     threads = max(1, _cores() // workers)
     # dask sets its pre-spawn variables in this (the calling) process: keep the
-    # thread variables out of them; the workers get theirs through the nanny's env
+    # thread variables out of them; the worker plugin limits the workers' pools
     pre_spawn = {
         k: v
         for k, v in dask.config.get("distributed.nanny.pre-spawn-environ", {}).items()
@@ -159,7 +159,6 @@ def dask_client(scheduler: str | None = None, workers: int = 2, retries: int = 2
             threads_per_worker=1,
             dashboard_address=None,
             host="127.0.0.1",
-            env=dict.fromkeys(_THREAD_VARIABLES, str(threads)),
         ) as cluster,
         Client(cluster) as client,
     ):
