@@ -66,7 +66,8 @@ def command(
         )
     if "lyapunov_check_deflection" in attrs:
         click.echo(
-            "Lyapunov check: max relative RMS difference, deflection "
+            "check, quadrature of the spectra against the exact Lyapunov covariance: max "
+            "relative RMS difference, deflection "
             f"{attrs['lyapunov_check_deflection']:.2e}, moment "
             f"{attrs['lyapunov_check_moment']:.2e}"
         )

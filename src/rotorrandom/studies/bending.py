@@ -45,7 +45,7 @@ def read_blade_case(case: BladeCaseLike) -> BladeCaseFile:
 
 
 def _lyapunov_check(result: xr.Dataset, exact: xr.Dataset) -> dict[str, float]:
-    """Largest relative RMS difference of ``result`` from the exact Lyapunov values."""
+    """Largest relative RMS difference of a quadrature ``result`` from the exact Lyapunov values."""
     check = {}
     for key in ("deflection", "moment", "stress"):
         name = f"rms_{key}"
@@ -106,9 +106,10 @@ def bending_study(
         ``mode_share_*(mode, ...)`` (a real-mode method's own modal covariance and
         shapes are kept); when the gust has a finite shaping filter the exact
         ``lyapunov_rms_*`` and the attributes ``lyapunov_check_*`` (largest relative
-        RMS difference); the coordinate ``psd_station``. Attributes: ``method``,
-        ``route``, ``blade``, ``elements``, ``rotor_speed``, ``gust_spectrum``,
-        ``gust_sigma``, ``correlation``.
+        difference of the method's RMS by quadrature of its spectra from them: an
+        independent check, also of the method's approximation); the coordinate
+        ``psd_station``. Attributes: ``method``, ``route``, ``blade``, ``elements``,
+        ``rotor_speed``, ``gust_spectrum``, ``gust_sigma``, ``correlation``.
     """
     schema = read_blade_case(case)
     blade = schema.build().blade
@@ -140,7 +141,13 @@ def bending_study(
                 {v: f"lyapunov_{v}" for v in exact.data_vars if str(v).startswith("rms_")}
             )
         )
-        attrs.update(_lyapunov_check(result, exact))
+        # an independent check: the method's spectra integrated by quadrature against
+        # the exact covariance (the result's own mean squares may come from that same
+        # covariance, route 'periodic-lyapunov', and could not differ from it)
+        quadrature = result if result.attrs.get("route") == "quadrature" else bending_response(
+            model, loads, method=chosen, spectra=False, mean_square="quadrature"
+        )
+        attrs.update(_lyapunov_check(quadrature, exact))
     psd_stations = (
         [STATION.check(r, name=f"stations[{i}]") for i, r in enumerate(stations)]
         if stations
