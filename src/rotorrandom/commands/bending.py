@@ -66,7 +66,7 @@ def command(
         )
     if "lyapunov_check_deflection" in attrs:
         click.echo(
-            "check, quadrature of the spectra against the exact Lyapunov covariance: max "
+            "Lyapunov check (quadrature of the spectra against the exact covariance): max "
             "relative RMS difference, deflection "
             f"{attrs['lyapunov_check_deflection']:.2e}, moment "
             f"{attrs['lyapunov_check_moment']:.2e}"
