@@ -21,7 +21,8 @@ It is also the one error path of the command line (issue 15):
 
 ``rotorrandom --debug COMMAND ...`` lets every exception through with its
 traceback. Whatever the outcome, the command's ``--out`` files are moved into
-place only when it succeeded (:mod:`rotorrandom.commands.staging`).
+place only when it succeeded (:mod:`rotorrandom.commands.staging`), together with
+the run's ``summary.html`` (:mod:`rotorrandom.commands.summary`).
 """
 
 from __future__ import annotations
@@ -100,6 +101,7 @@ class LazyGroup(click.Group):
             name = next((a for a in argv if not a.startswith("-")), PROGRAM)
             with provenance_scope(command=shlex.join([PROGRAM, *argv])), heartbeat(name):
                 result = super().invoke(ctx)
+                _write_summaries(ctx)
         except BaseException as exc:
             for staged in ctx.meta.get(STAGED, []):
                 discard(staged)
@@ -119,6 +121,17 @@ class LazyGroup(click.Group):
         if rows:
             with formatter.section("Commands"):
                 formatter.write_dl(rows)
+
+
+def _write_summaries(ctx: click.Context) -> None:
+    """``summary.html`` into each staged ``--out`` folder of a command that succeeded."""
+    from rotorrandom.commands.output import TABLES
+    from rotorrandom.commands.summary import write_summary
+
+    tables = ctx.meta.get(TABLES, [])
+    for staged in ctx.meta.get(STAGED, []):
+        if staged.staging.is_dir():
+            write_summary(staged.staging, [t for folder, t in tables if folder == staged.staging])
 
 
 def _os_error_message(exc: OSError, folders: list[Path]) -> str:

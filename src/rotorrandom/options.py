@@ -189,3 +189,7 @@ Sampling = Literal["fixed-point", "rotational"]
 #: turbulence/box.py): x forward, y starboard, z up the shaft (drives flapping).
 VelocityComponent = Literal["x", "y", "z"]
 __all__ += ["Sampling", "TurbulenceKind", "VelocityComponent"]
+# issue 16: the convention of written spectra (spectra/conventions.py, --psd-convention)
+PsdConvention = Literal["two-sided-rad", "one-sided-hz"]
+"""Written spectra: two-sided per rad/s (the package's own), or one-sided per Hz."""
+__all__ += ["PsdConvention"]

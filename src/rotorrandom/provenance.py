@@ -54,7 +54,10 @@ from dataclasses import dataclass, field
 
 from rotorrandom import __version__
 
-__all__ = ["CONVENTIONS", "PROVENANCE_KEYS", "global_attrs", "provenance_scope", "record_case"]
+__all__ = [
+    "CONVENTIONS", "PROVENANCE_KEYS", "cases_read", "global_attrs", "provenance_scope",
+    "record_case",
+]
 
 #: The value of the ``Conventions`` global attribute of every written file.
 CONVENTIONS = "CF-1.10"
@@ -117,6 +120,22 @@ def record_case(path: str | os.PathLike[str], text: str) -> None:
     scope = _SCOPE.get()
     if scope is not None:
         scope.cases[os.path.realpath(os.fspath(path))] = text
+
+
+def cases_read() -> tuple[str | None, dict[str, str]]:
+    """The command line of the current scope and the case files read in it so far.
+
+    Returns
+    -------
+    command : str or None
+        The command line, None outside a :func:`provenance_scope`.
+    cases : dict of str to str
+        Resolved path -> exact text, in the order read (empty outside a scope).
+    """
+    scope = _SCOPE.get()
+    if scope is None:
+        return None, {}
+    return scope.command, dict(scope.cases)
 
 
 def _now() -> str:

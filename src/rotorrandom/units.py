@@ -242,6 +242,9 @@ def spectrum_attrs(
     Returns
     -------
     dict of str to str
+        ``units``, ``sides``, ``frequency_unit``, ``long_name`` and
+        ``quantity_unit`` (the random quantity's own unit, which a change of
+        convention keeps: :mod:`rotorrandom.spectra.conventions`).
     """
     name = long_name or f"{sides}-sided spectral density"
     return {
@@ -249,6 +252,7 @@ def spectrum_attrs(
         "sides": sides,
         "frequency_unit": frequency_unit,
         "long_name": f"{name} [{spectrum_label(quantity_unit, frequency_unit)}]",
+        "quantity_unit": str(quantity_unit),
     }
 
 

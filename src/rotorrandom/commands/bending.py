@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from rotorrandom.commands._common import blade_case_argument, elements_option, out_option
+from rotorrandom.commands.output import psd_convention_option
 from rotorrandom.options import BendingMethod, FlappingTheory, ForwardFlightInput, choices
 
 __all__ = ["command"]
@@ -56,6 +57,7 @@ __all__ = ["command"]
     help="Forward flight: the gust velocity, or the angle of attack w / (0.7 Omega R) "
     "[default: the case's [flight], else gust].",
 )
+@psd_convention_option()
 def command(
     case: str,
     out: Path,
@@ -66,6 +68,7 @@ def command(
     theory: str | None,
     reverse_flow: bool | None,
     input_kind: str | None,
+    psd_convention: str,
 ) -> None:
     """RMS deflection, moment and stress along the blade in CASE (default: articulated).
 
@@ -89,38 +92,44 @@ def command(
     if flight:
         _forward_flight(case, out, elements, advance_ratio, theory, reverse_flow, input_kind)
         return
+    import numpy as np
+
+    from rotorrandom.commands.output import Column, Table, emit_table, rate_columns
     from rotorrandom.plotting import bending as plots
     from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.bending import bending_study
 
     with user_errors():
         study = bending_study(case, elements, method, stations)
+        study = apply_psd_convention(study, psd_convention)
     attrs = study.attrs
     second = "stress" if "rms_stress" in study else "moment"
-    click.echo(
-        f"{attrs['blade']}: {attrs['elements']} elements, method {attrs['method']} (mean "
-        f"squares by {attrs['route']}), gust "
-        f"{attrs['gust_spectrum']} sigma = {attrs['gust_sigma']:g} m/s, correlation "
-        f"{attrs['correlation']}"
-    )
-    click.echo(
-        f"{'radius [m]':>10} {'RMS defl [m]':>13} {'joint [m]':>10} "
-        f"{'RMS moment [N m]':>17} {'RMS ' + second:>14} {'zero-cross [1/s]':>17}"
-    )
-    for j in range(study.sizes["station"]):
-        click.echo(
-            f"{float(study.station[j]):10.3f} {float(study.rms_deflection[j]):13.5g} "
-            f"{float(study.joint[j]):10.3f} {float(study.rms_moment[j]):17.5g} "
-            f"{float(study[f'rms_{second}'][j]):14.5g} "
-            f"{float(study.zero_crossing_rate_moment[j]):17.4g}"
-        )
+    unit = study[f"rms_{second}"].attrs.get("units", "1")
+    per_rev = 2.0 * np.pi / float(attrs["rotor_speed"])
+    notes = []
     if "lyapunov_check_deflection" in attrs:
-        click.echo(
+        notes.append(
             "Lyapunov check (quadrature of the spectra against the exact covariance): max "
             "relative RMS difference, deflection "
             f"{attrs['lyapunov_check_deflection']:.2e}, moment "
             f"{attrs['lyapunov_check_moment']:.2e}"
         )
+    zero = study.zero_crossing_rate_moment.values
+    emit_table(Table(
+        "bending_rms",
+        f"{attrs['blade']}: {attrs['elements']} elements, method {attrs['method']} (mean "
+        f"squares by {attrs['route']}), gust {attrs['gust_spectrum']} sigma = "
+        f"{attrs['gust_sigma']:g} m/s, correlation {attrs['correlation']}",
+        [Column("station radius", "m", ".3f"), Column("RMS deflection", "m", ".5g"),
+         Column("joint radius", "m", ".3f"), Column("RMS moment", "N m", ".5g"),
+         Column(f"RMS {second}", unit, ".5g"),
+         *rate_columns("moment zero up-crossings")],
+        [(float(study.station[j]), float(study.rms_deflection[j]), float(study.joint[j]),
+          float(study.rms_moment[j]), float(study[f"rms_{second}"][j]), zero[j],
+          zero[j] * per_rev) for j in range(study.sizes["station"])],
+        notes,
+    ), out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(study, out / "bending.nc")
     figures = {

@@ -6,6 +6,14 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import (
+    add_per_rev_axis,
+    figure_title,
+    frequency_axis,
+    limit_decades,
+    psd_label,
+)
+
 __all__ = ["approximation_errors", "mode_contributions", "psd_at_stations", "rms_along_blade"]
 
 
@@ -53,23 +61,29 @@ def rms_along_blade(result: xr.Dataset, lyapunov: xr.Dataset | None = None) -> F
     ax_s.set_xlabel("radius [m]")
     ax_y.legend(fontsize=8)
     ax_y.set_title("eq. 4.2.8 and 4.4.20: R(0) diagonal", fontsize=9)
+    fig.suptitle(figure_title("RMS along the blade", result), fontsize=10)
     return fig
 
 
 def psd_at_stations(
     result: xr.Dataset, stations: list[float] | None = None, rotor_speed: float | None = None
 ) -> Figure:
-    """Two-sided PSDs of deflection and moment (or stress) at the nearest stations/joints.
+    """PSDs of deflection and moment (or stress) at the nearest stations/joints.
+
+    Drawn in the result's PSD convention (two-sided per rad/s, or one-sided per Hz
+    after :func:`rotorrandom.spectra.conventions.apply_psd_convention`), against its
+    own frequency axis, with a per-rev axis on top. A joint whose spectrum is zero
+    (the hinge of an articulated blade carries no moment) is named in the legend
+    but not drawn, so it does not stretch the log axis.
 
     Parameters
     ----------
     result : xarray.Dataset
-        With ``deflection_psd`` and ``*_psd`` over ``omega``.
+        With ``deflection_psd`` and ``*_psd`` over a frequency coordinate.
     stations : list of float, optional
         Radii [m] (default: the study's ``psd_station`` coordinate).
     rotor_speed : float, optional
-        Omega [rad/s], for the per-rev frequency axis (default: the ``rotor_speed``
-        attribute).
+        Omega [rad/s], for the per-rev axis (default: the ``rotor_speed`` attribute).
 
     Returns
     -------
@@ -77,21 +91,28 @@ def psd_at_stations(
     """
     stations = result["psd_station"].values if stations is None else stations
     rotor_speed = float(result.attrs["rotor_speed"]) if rotor_speed is None else rotor_speed
-    fig = Figure(figsize=(8, 6.5), layout="constrained")
+    fig = Figure(figsize=(8, 7), layout="constrained")
     ax_y, ax_s = fig.subplots(2, 1, sharex=True)
     second = _second(result)
-    x = result["omega"].values / rotor_speed
+    _, x, xlabel = frequency_axis(result["deflection_psd"])
     for r in stations:
         dy = result["deflection_psd"].sel(station=r, method="nearest")
-        ax_y.semilogy(x, dy, label=f"station {float(dy.station):.3g} m")
+        ax_y.semilogy(x, dy, label=f"station r = {float(dy.station):.3g} m")
         ds = result[f"{second}_psd"].sel(joint=r, method="nearest")
-        ax_s.semilogy(x, ds, label=f"joint {float(ds.joint):.3g} m")
-    unit = result.attrs.get("frequency_unit", "rad/s")
-    ax_y.set_ylabel(f"deflection PSD [m^2/({unit})]")
-    ax_s.set_ylabel(f"{second} PSD, two-sided")
-    ax_s.set_xlabel("omega / Omega [per rev]")
+        label = f"joint r = {float(ds.joint):.3g} m"
+        if float(np.max(np.abs(ds))) > 0:
+            ax_s.semilogy(x, ds, label=label)
+        else:
+            ax_s.plot([], [], " ", label=f"{label}: zero (hinge), not drawn")
+    ax_y.set_ylabel(psd_label(result["deflection_psd"], "deflection"))
+    ax_s.set_ylabel(psd_label(result[f"{second}_psd"], second))
+    ax_s.set_xlabel(xlabel)
+    add_per_rev_axis(ax_y, result["deflection_psd"], rotor_speed)
+    for ax in (ax_y, ax_s):
+        limit_decades(ax, 8.0)
     ax_y.legend(fontsize=8)
     ax_s.legend(fontsize=8)
+    fig.suptitle(figure_title("Bending response spectra", result), fontsize=10)
     return fig
 
 

@@ -28,6 +28,7 @@ from rotorrandom.spectra.base import (
     Spectrum,
     SumSpectrum,
 )
+from rotorrandom.spectra.conventions import apply_psd_convention
 from rotorrandom.spectra.filters import ShapingFilter
 from rotorrandom.spectra.models import (
     VON_KARMAN_A,
@@ -74,6 +75,7 @@ __all__ = [
     "SumSpectrum",
     "Tabulated",
     "VonKarman",
+    "apply_psd_convention",
     "bandwidth_parameters",
     "crossing_rate",
     "derivative_variance",

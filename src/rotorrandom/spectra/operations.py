@@ -15,6 +15,7 @@ from rotorrandom.options import FrequencyUnit, TailRule
 from rotorrandom.quantities import check_number
 from rotorrandom.spectra._checks import _frequency_label, _omega_array
 from rotorrandom.spectra.base import Spectrum, _DerivedSpectrum, _rational_moment
+from rotorrandom.spectra.conventions import quantity_unit
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
 
@@ -298,7 +299,7 @@ def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None)
         da = spectrum.sel(omega=spectrum.omega >= 0)
         f = da.omega.values / (2.0 * np.pi)
         unit = da.attrs.get("frequency_unit", "per rev")
-        qunit = str(da.attrs.get("quantity_unit", "1"))
+        qunit = quantity_unit(da)  # kept: Pa2/(rad s-1) becomes Pa2/Hz (issue 16)
         out = 4.0 * np.pi * da
         bounds = {k: 4.0 * np.pi * da[k] for k in ("lower", "upper") if k in da.coords}
         out = out.assign_coords(bounds).rename(omega="frequency").assign_coords(

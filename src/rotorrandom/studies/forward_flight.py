@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.blade.forward_flight import (
     HARMONIC_TOLERANCE,
     forward_flight_system,
@@ -40,7 +41,6 @@ from rotorrandom.periodic import PeriodicSystem, covariance, harmonic_psd
 from rotorrandom.spectra.base import ScaledSpectrum
 from rotorrandom.spectra.rice import correlated_upcrossing_rate
 from rotorrandom.studies.bending import PSD_POINTS, BladeCaseLike, read_blade_case
-from rotorrandom.units import power
 
 __all__ = ["LEVELS", "forward_flight_study"]
 
@@ -239,9 +239,9 @@ def forward_flight_study(
         data[f"level_crossing_rate_{q}"] = (("level", dim), level_rates[:, part], {
             "units": "s-1",
             "long_name": "up-crossings of level * rms per unit time, time average"})
-        data[f"{q}_psd"] = (("omega", dim), diagonal[:, part], {
-            "units": f"{power(unit, 2)}/(rad s-1)", "sides": "two", "frequency_unit": "rad/s",
-            "long_name": "time-averaged two-sided spectral density (harmonic transfer)"})
+        data[f"{q}_psd"] = (("omega", dim), diagonal[:, part], units.spectrum_attrs(
+            unit, "rad/s",
+            long_name="time-averaged two-sided spectral density (harmonic transfer)"))
     study = xr.Dataset(
         data,
         coords={
@@ -250,7 +250,7 @@ def forward_flight_study(
             "azimuth": ("azimuth", azimuth, {"units": "rad", "long_name": "blade azimuth"}),
             "level": ("level", np.asarray(LEVELS), {"units": "1",
                                                     "long_name": "level / time-averaged RMS"}),
-            "omega": ("omega", omega_rev * omega_rotor, {"units": "rad s-1"}),
+            "omega": ("omega", omega_rev * omega_rotor, units.frequency_attrs("rad/s")),
         },
     )
     study.attrs = {

@@ -25,6 +25,7 @@ import os
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.blade.manoeuvre import blade_manoeuvre_system
 from rotorrandom.cases.bending import BladeCaseFile, load_blade_case
 from rotorrandom.errors import InputError
@@ -100,9 +101,9 @@ def _add_estimate(ds: xr.Dataset, mc: xr.Dataset, system, start, fine: np.ndarra
     expected = expected_evolutionary_estimate(maps.transition, covariance, row, h, omega,
                                               frame_samples=frame)
     ds.coords["frame_time"] = ("frame_time", estimate["time"].values, {"units": "s"})
-    ds.coords["estimate_omega"] = ("estimate_omega", omega, {"units": "rad s-1"})
+    ds.coords["estimate_omega"] = ("estimate_omega", omega, units.frequency_attrs("rad/s"))
     dims = ("frame_time", "estimate_omega")
-    unit = {"units": "rad2 s rad-1", "sides": "two"}
+    unit = units.spectrum_attrs("rad", "rad/s")
     ds["estimated_psd"] = (dims, estimate["psd"].values,
                            {**unit, "long_name": "short-time Fourier estimate from the records"})
     ds["estimated_psd_standard_error"] = (dims, estimate["psd_standard_error"].values, unit)
@@ -200,7 +201,7 @@ def manoeuvre_study(case: str | os.PathLike[str] | BladeCaseFile,
     )
     ds = ds.assign_coords(
         frozen_time=("frozen_time", frozen_times, {"units": "s"}),
-        omega=("omega", omega, {"units": "rad s-1", "long_name": "angular frequency"}),
+        omega=("omega", omega, units.frequency_attrs("rad/s")),
     )
     ds["locally_stationary_variance"] = (
         ("frozen_time",), frozen,
@@ -212,8 +213,8 @@ def manoeuvre_study(case: str | os.PathLike[str] | BladeCaseFile,
     )
     ds["evolutionary_psd"] = (
         ("frozen_time", "omega"), evolutionary["psd"].sel(output="beta").values,
-        {"units": "rad2 s rad-1", "sides": "two",
-         "long_name": "evolutionary (Priestley) PSD of beta"},
+        units.spectrum_attrs("rad", "rad/s",
+                             long_name="evolutionary (Priestley) PSD of beta"),
     )
     revolution = np.floor((exact["azimuth"].values - exact["azimuth"].values[0]) / (2 * np.pi))
     complete = revolution < revolution.max()  # the last, partial revolution left out

@@ -180,7 +180,7 @@ def rotational_spectrum_study(
             "ratio_at_harmonic": ("harmonic", at, {"units": "1"}),
         },
         coords={
-            "omega": ("omega", nu, {"units": units.frequency("per rev")}),
+            "omega": ("omega", nu, units.frequency_attrs("per rev")),
             "harmonic": ("harmonic", harmonics, {"units": units.frequency("per rev")}),
         },
     )
