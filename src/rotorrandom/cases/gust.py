@@ -106,7 +106,8 @@ class GustCase(CaseModel):
                     "bandwidth per rev and needs rotor_speed > 0 (or a 'dryden'/'von-karman' gust)"
                 )
             b = self.bandwidth_per_rev * rotor_speed
-            return FirstOrder(b, intensity=self.sigma**2 / (math.pi * b), frequency_unit="rad/s")
+            return FirstOrder(b, intensity=self.sigma**2 / (math.pi * b), frequency_unit="rad/s",
+                              quantity_unit="m/s")
         kind = Dryden if self.spectrum == "dryden" else VonKarman
         return kind(self.sigma, self.scale_length, self.airspeed, component=self.component)
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from rotorrandom.commands._common import echo_written, out_option, user_errors
+from rotorrandom.commands.output import psd_convention_option
 
 __all__ = ["command"]
 
@@ -33,36 +34,72 @@ def _at(da, method: str) -> float:
     return float(da.sel({"method": method}))
 
 
-def _print_table(ds, echo) -> None:
-    methods = list(ds["method"].values)
-    echo("Time-averaged flapping variance (two-sided integral) and error against exact")
-    header = f"{'panel':>5} " + " ".join(f"{m:>12}" for m in methods)
-    echo(header + f" {'report S<0':>10}")
-    for panel in ds["panel"].values:
-        row = ds.sel(panel=panel)
-        cells = " ".join(f"{_at(row['variance'], m):12.5f}" for m in methods)
-        echo(f"{panel:>5} {cells} {int(row['negative_values']):>10d}")
-        errs = " ".join(f"{100 * _at(row['variance_error'], m):+11.2f}%"
-                        for m in methods)
-        echo(f"{'err':>5} {errs}")
+#: The input spectrum's normalisation, in words (tables and figures say it).
+UNIT_INPUT = ("S_alpha(0) = 1 rad^2 per (rad/rev), two-sided (= 4 pi rad^2 per (cycle/rev) "
+              "one-sided): unit S(0), since the report's numerators are not legible and "
+              "every method is linear in S_alpha")
 
 
-def _print_sweep(sweep, echo) -> None:
-    echo(f"\nAdvance-ratio sweep, Lock number {sweep.attrs['lock_number']:g}: RMS flapping "
-         "[rad] (pitch input); each boundary belongs to the equation named with it")
-    for label in sweep["equation"].values:
+def _figure2_tables(ds, out: Path) -> None:
+    """The variance of each panel by each method, and its error against the exact one."""
+    from rotorrandom.commands.output import Column, Table, emit_table
+
+    methods = [str(m) for m in ds["method"].values]
+    keys = [(float(ds["damping_amplitude"].sel(panel=p)),
+             float(ds["input_bandwidth"].sel(panel=p))) for p in ds["panel"].values]
+    panels = ", ".join(f"{p} (a = {a:g}, b = {b:g})"
+                       for p, (a, b) in zip(ds["panel"].values, keys, strict=True))
+    head = [Column("a1 = a2", "1", "g"), Column("input bandwidth b", "per rev", "g")]
+    simulated = "simulation" in methods
+    emit_table(Table(
+        "figure2_variance",
+        "Report Figure 2: time-averaged flapping variance (two-sided integral over omega, "
+        f"the same in either PSD convention), panels {panels}",
+        [*head, *(Column(f"variance {m}", "rad^2", ".5f") for m in methods),
+         *((Column("simulation standard error", "rad^2", ".2g"),) if simulated else ()),
+         Column("report method S < 0 points", "1", "g")],
+        [(a, b, *(_at(ds["variance"].sel(panel=p), m) for m in methods),
+          *((_at(ds["variance_standard_error"].sel(panel=p), "simulation"),) if simulated
+            else ()),
+          int(ds["negative_values"].sel(panel=p)))
+         for p, (a, b) in zip(ds["panel"].values, keys, strict=True)],
+        [f"equation: {ds.attrs['equation']}; input S_alpha = b^2/(b^2 + omega^2), {UNIT_INPUT}"],
+    ), out)
+    others = [m for m in methods if m != "harmonic"]
+    emit_table(Table(
+        "figure2_variance_error",
+        "Report Figure 2: error of each method's variance against the exact one (harmonic "
+        "transfer functions)",
+        [*head, *(Column(f"error {m}", "%", "+.2f") for m in others)],
+        [(a, b, *(100 * _at(ds["variance_error"].sel(panel=p), m) for m in others))
+         for p, (a, b) in zip(ds["panel"].values, keys, strict=True)],
+    ), out)
+
+
+def _sweep_tables(sweep, bandwidth: float, out: Path) -> None:
+    """One table per equation: RMS flapping by method against advance ratio."""
+    from rotorrandom.commands.output import Column, Table, emit_table
+
+    for k, label in enumerate(sweep["equation"].values):
         one = sweep.sel(equation=label)
-        echo(f"\n{label}: stability boundary mu = {float(one['stability_boundary']):.4f} "
-             f"(Floquet multiplier through {one['crossing'].values!s})")
-        methods = list(one["method"].values)
-        echo(f"{'mu':>6} " + " ".join(f"{m:>10}" for m in methods)
-             + "  " + " ".join(f"{'var err ' + m:>14}" for m in methods if m != "harmonic"))
-        for point in one["point"].values:
-            row = one.sel(point=point)
-            rms = " ".join(f"{_at(row['rms'], m):10.5f}" for m in methods)
-            errs = "  ".join(f"{100 * _at(row['variance_error'], m):+13.1f}%"
-                             for m in methods if m != "harmonic")
-            echo(f"{float(row['advance_ratio']):6.3f} {rms}  {errs}")
+        methods = [str(m) for m in one["method"].values]
+        others = [m for m in methods if m != "harmonic"]
+        boundary = float(one["stability_boundary"])
+        emit_table(Table(
+            f"advance_ratio_sweep_{('report', 'strip')[k] if k < 2 else k}",
+            f"{label}: RMS flapping against advance ratio, Lock number "
+            f"{sweep.attrs['lock_number']:g}, pitch input first-order b = {bandwidth:g} per "
+            f"rev; stability boundary mu = {boundary:.4f} of {label} (Floquet multiplier "
+            f"through {one['crossing'].values!s})",
+            [Column("advance ratio mu", "1", ".3f"),
+             *(Column(f"RMS flapping {m}", "rad", ".5f") for m in methods),
+             *(Column(f"variance error {m}", "%", "+.1f") for m in others)],
+            [(float(row["advance_ratio"]), *(_at(row["rms"], m) for m in methods),
+              *(100 * _at(row["variance_error"], m) for m in others))
+             for row in (one.sel(point=p) for p in one["point"].values)],
+            [f"input S_alpha = b^2/(b^2 + omega^2), {UNIT_INPUT}; nan: the method gives a "
+             "negative variance"],
+        ), out)
 
 
 @click.command("figure2")
@@ -79,8 +116,10 @@ def _print_sweep(sweep, echo) -> None:
               help="Advance ratios in the sweep of each equation (eq. 3.1.1 and strip "
                    "theory with reverse flow), from 0 to 0.98 of its stability boundary.")
 @click.option("--seed", type=int, default=1967, show_default=True)
+@psd_convention_option()
 def command(out: Path, simulation: bool, realizations: int, revolutions: int,
-            lock_number: float, bandwidth: float, sweep_points: int, seed: int) -> None:
+            lock_number: float, bandwidth: float, sweep_points: int, seed: int,
+            psd_convention: str) -> None:
     """Report Figure 2 (a-d) with the exact PSD, and RMS flapping against advance ratio.
 
     The advance-ratio sweep shows eq. 3.1.1 (the report's equation) and the
@@ -91,6 +130,7 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
     from rotorrandom.plotting import flapping as plots
     from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra import FirstOrder
+    from rotorrandom.spectra.conventions import apply_psd_convention
 
     def progress(msg: str) -> None:
         click.echo(f"  {msg}", err=True)
@@ -98,10 +138,11 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
     with user_errors():
         ds = figure2_dataset(simulation=simulation, realizations=realizations,
                              revolutions=revolutions, rng=seed, progress=progress)
-        _print_table(ds, click.echo)
+        ds = apply_psd_convention(ds, psd_convention)  # azimuth time: per cycle/rev
+        _figure2_tables(ds, out)
         sweep = advance_ratio_comparison(lock_number, FirstOrder(bandwidth=bandwidth),
                                          points=sweep_points, progress=progress)
-    _print_sweep(sweep, click.echo)
+    _sweep_tables(sweep, bandwidth, out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "figure2.nc")
     save_dataset(sweep, out / "advance_ratio_sweep.nc")

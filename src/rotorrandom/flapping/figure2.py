@@ -508,5 +508,10 @@ def advance_ratio_comparison(
                            {"long_name": "Floquet multiplier that leaves the unit circle"})
     stacked.attrs = {"lock_number": float(lock_number),
                      "title": "RMS flapping against advance ratio: eq. 3.1.1 and strip theory",
-                     "input": "uniform angle of attack (pitch input), two-sided spectrum"}
+                     "input": "uniform angle of attack (pitch input), two-sided spectrum",
+                     "input_spectrum": repr(input_spectrum),
+                     # the input's level at 0, two-sided [rad^2 per (rad/rev)] (figures say it)
+                     "input_psd_at_zero": float(np.asarray(input_spectrum(0.0)))}
+    if hasattr(input_spectrum, "bandwidth"):
+        stacked.attrs["input_bandwidth"] = float(input_spectrum.bandwidth)
     return stacked

@@ -8,6 +8,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import add_per_rev_axis, frequency_axis, psd_label
+
 __all__ = ["crossing_figure", "spectrum_figure"]
 
 
@@ -16,20 +18,36 @@ def spectrum_figure(
     labels: Sequence[str] | None = None,
     title: str | None = None,
     scale: str = "loglog",
+    quantity: str = "gust velocity",
+    rotor_speed: float | None = None,
+    styles: Sequence[dict] | None = None,
 ) -> Figure:
-    """Log-log (or semi-log) plot of two-sided PSDs over ``omega >= 0``.
+    """Log-log (or semi-log) plot of PSDs over their positive frequencies, in their convention.
+
+    The frequency axis and the PSD unit are read from each spectrum's attrs
+    (:func:`rotorrandom.plotting.labels.frequency_axis`, ``psd_label``), so a
+    two-sided spectrum per rad/s or per rad/rev and a one-sided one per Hz or
+    cycles/rev (:func:`rotorrandom.spectra.conventions.apply_psd_convention`) are
+    drawn with the right labels.
 
     Parameters
     ----------
     spectra : DataArray or sequence of DataArrays
-        Each over ``omega`` with attrs ``sides``, ``frequency_unit``, ``units``
-        (from :meth:`rotorrandom.spectra.Spectrum.to_dataarray` or
-        :func:`rotorrandom.estimation.psd`). Estimates with ``lower``/``upper``
-        coordinates get their confidence band shaded.
+        Each over a frequency coordinate with attrs ``sides``, ``frequency_unit``,
+        ``units`` (from :meth:`rotorrandom.spectra.Spectrum.to_dataarray`,
+        :func:`rotorrandom.estimation.psd` or a converted result), all in one
+        frequency unit. Estimates with ``lower``/``upper`` coordinates get their
+        confidence band shaded.
     labels : sequence of str, optional
     title : str, optional
     scale : {"loglog", "semilogy"}
         Axes: log-log (default), or a linear frequency axis (harmonic peaks).
+    quantity : str
+        What the spectra are the spectra of, for the y label.
+    rotor_speed : float, optional
+        Omega [rad/s]: a per-rev axis on top of a rad/s or Hz axis.
+    styles : sequence of dict, optional
+        Line keywords per spectrum (``{"ls": "--"}``).
 
     Returns
     -------
@@ -39,12 +57,14 @@ def spectrum_figure(
         raise ValueError(f"scale = {scale!r}: allowed is 'loglog' or 'semilogy'")
     items = [spectra] if isinstance(spectra, xr.DataArray) else list(spectra)
     names = list(labels) if labels is not None else [str(da.name) for da in items]
-    fig = Figure(figsize=(6.4, 4.4), layout="constrained")
+    kinds = list(styles) if styles is not None else [{} for _ in items]
+    fig = Figure(figsize=(6.8, 4.6), layout="constrained")
     ax = fig.add_subplot()
-    for da, name in zip(items, names, strict=True):
-        keep = da.omega.values > 0
-        w = da.omega.values[keep]
-        line = getattr(ax, scale)(w, da.values[keep], label=name)[0]
+    for da, name, style in zip(items, names, kinds, strict=True):
+        _, f, _ = frequency_axis(da)
+        keep = f > 0
+        w = f[keep]
+        line = getattr(ax, scale)(w, da.values[keep], label=name, **style)[0]
         if "lower" in da.coords and "upper" in da.coords:
             ax.fill_between(
                 w,
@@ -54,14 +74,14 @@ def spectrum_figure(
                 alpha=0.25,
                 linewidth=0,
             )
-    first = items[0].attrs
-    ax.set_xlabel(f"omega [{first.get('frequency_unit', '')}]")
-    ax.set_ylabel(f"S(omega), two-sided [{first.get('units', '')}]")
+    ax.set_xlabel(frequency_axis(items[0])[2])
+    ax.set_ylabel(psd_label(items[0], quantity))
+    add_per_rev_axis(ax, items[0], rotor_speed)
     ax.grid(True, which="both", alpha=0.3)
     if len(items) > 1 or labels is not None:
-        ax.legend()
+        ax.legend(fontsize=8)
     if title:
-        ax.set_title(title)
+        ax.set_title(title, fontsize=9)
     return fig
 
 

@@ -21,10 +21,28 @@ from rotorrandom.quantities import check_integer, check_number
 from rotorrandom.spectra import statistics
 from rotorrandom.turbulence import RotationalSampling, TurbulenceField
 
-__all__ = ["rotational_spectrum_study", "spectrum_study"]
+__all__ = ["gust_description", "rotational_spectrum_study", "spectrum_study"]
 
 #: Frequencies of the study's grid: 0 and this many log-spaced ones from 1e-3 per rev.
 GRID_POINTS = 400
+
+
+def gust_description(gust: GustCase) -> str:
+    """The gust in words for titles: model, component and the keys it uses.
+
+    Parameters
+    ----------
+    gust : rotorrandom.cases.gust.GustCase
+
+    Returns
+    -------
+    str
+        ``"first-order, b = 0.5 per rev"`` or ``"dryden vertical, L = 30 m, V = 10 m/s"``.
+    """
+    if gust.spectrum == "first-order":
+        return f"first-order, b = {gust.bandwidth_per_rev:g} per rev"
+    return (f"{gust.spectrum} {gust.component}, L = {gust.scale_length:g} m, "
+            f"V = {gust.airspeed:g} m/s")
 
 
 def spectrum_study(
@@ -56,8 +74,10 @@ def spectrum_study(
         ``psd(omega)`` and ``filter_psd(omega)`` (two-sided, per rev) on 0 and
         :data:`GRID_POINTS` log-spaced frequencies from 1e-3 to ``max_frequency``;
         the statistics of :func:`rotorrandom.spectra.statistics` over all frequencies
-        and, as ``<name>_band_limited``, for ``|omega| <= cutoff``. Attrs: the PSD's
-        ``sides``/``frequency_unit``/``units``, the gust's keys, ``rotor_speed``,
+        and, as ``<name>_band_limited``, for ``|omega| <= cutoff``; ``zero_crossing_rate``
+        and ``peak_rate`` (per rad of azimuth) also per second (``*_per_second``,
+        times Omega). Attrs (the PSDs carry ``sides``/``frequency_unit``/``units``
+        themselves): ``spectrum``, the gust's keys, ``rotor_speed``,
         ``cutoff``, ``gust_spectrum`` (repr of the rad/s spectrum) and for von Karman
         ``filter_order``, ``filter_max_relative_psd_error`` and ``filter_error_band``
         (the band of ``L omega / V`` of that error).
@@ -81,8 +101,13 @@ def spectrum_study(
     for name in full.data_vars:
         ds[name] = full[name]
         ds[f"{name}_band_limited"] = band[name]
+    for name in ("zero_crossing_rate", "peak_rate"):
+        for key in (name, f"{name}_band_limited"):  # per rad of azimuth -> per second
+            ds[f"{key}_per_second"] = ((), float(ds[key]) * rotor_speed, {
+                "units": "s-1", "long_name": f"{ds[key].attrs.get('long_name', key)}, "
+                "per second (rate per rad of azimuth times Omega)"})
     ds.attrs = {
-        **da.attrs,
+        "spectrum": da.attrs["spectrum"],
         "model": gust.spectrum,
         "component": gust.component,
         "rotor_speed": rotor_speed,
@@ -91,7 +116,9 @@ def spectrum_study(
         "scale_length": gust.scale_length,
         "sigma": gust.sigma,
         "bandwidth_per_rev": gust.bandwidth_per_rev,
-        "gust_spectrum": repr(spectrum),
+        "gust_model": repr(spectrum),
+        "gust_spectrum": gust_description(gust),
+        "gust_sigma": gust.sigma,
     }
     if von_karman:
         error = spectrum.approximation_error(order)
@@ -141,8 +168,10 @@ def rotational_spectrum_study(
     xarray.Dataset
         ``psd(omega)`` (rotating station) and ``fixed_point_psd(omega)``, two-sided
         per rev in azimuth frequency (``S_psi(nu) = Omega S(Omega nu)``),
-        ``psd_ratio(omega)``; ``harmonic(harmonic)`` ratios at 0.5, 1, 2, 3, 4 P
-        (``ratio_at_harmonic``); attrs ``variance`` (``sigma^2``),
+        ``psd_ratio(omega)``; at the harmonics 0.5, 1, 2, 3, 4 P (a frequency
+        coordinate ``harmonic``) the two PSDs (``psd_at_harmonic``,
+        ``fixed_point_psd_at_harmonic``) and their ratio ``ratio_at_harmonic``;
+        attrs ``variance`` (``sigma^2``),
         ``variance_to_max_frequency`` of both, ``lag_range``, ``lag_step``,
         ``truncation_error``, ``resolution_error``, the inputs.
     """
@@ -165,27 +194,32 @@ def rotational_spectrum_study(
     nu = np.linspace(0.0, max_frequency, points)
     rotating = rotor_speed * sampling.psd(rotor_speed * nu)[:, 0]
     fixed = rotor_speed * sampling.fixed_point_psd(rotor_speed * nu)
-    attrs = {"sides": "two", "frequency_unit": "per rev",
-             "units": units.spectrum("m/s", "per rev")}
+    name = "two-sided PSD of the disk-normal gust velocity"
+    attrs = units.spectrum_attrs("m/s", "per rev", long_name=name)
     harmonics = np.array([0.5, 1.0, 2.0, 3.0, 4.0])
-    at = sampling.psd(rotor_speed * harmonics)[:, 0] / sampling.fixed_point_psd(
-        rotor_speed * harmonics
-    )
+    at_rotating = rotor_speed * sampling.psd(rotor_speed * harmonics)[:, 0]
+    at_fixed = rotor_speed * sampling.fixed_point_psd(rotor_speed * harmonics)
     ds = xr.Dataset(
         {
-            "psd": ("omega", rotating, attrs),
-            "fixed_point_psd": ("omega", fixed, attrs),
+            "psd": ("omega", rotating, {
+                **attrs, "long_name": f"{name}, rotating station at r = {radius:g} m"}),
+            "fixed_point_psd": ("omega", fixed, {**attrs, "long_name": f"{name}, fixed point"}),
             "psd_ratio": ("omega", rotating / np.maximum(fixed, np.finfo(float).tiny),
-                          {"units": "1"}),
-            "ratio_at_harmonic": ("harmonic", at, {"units": "1"}),
+                          {"units": "1", "long_name": "rotating / fixed-point PSD"}),
+            "psd_at_harmonic": ("harmonic", at_rotating, {
+                **attrs, "long_name": f"{name}, rotating station at r = {radius:g} m, at nP"}),
+            "fixed_point_psd_at_harmonic": ("harmonic", at_fixed, {
+                **attrs, "long_name": f"{name}, fixed point, at nP"}),
+            "ratio_at_harmonic": ("harmonic", at_rotating / at_fixed, {
+                "units": "1", "long_name": "rotating / fixed-point PSD at the harmonic"}),
         },
         coords={
             "omega": ("omega", nu, units.frequency_attrs("per rev")),
-            "harmonic": ("harmonic", harmonics, {"units": units.frequency("per rev")}),
+            # a frequency coordinate: converted with the spectra (to Hz, one-sided per Hz)
+            "harmonic": ("harmonic", harmonics, units.frequency_attrs("per rev")),
         },
     )
     ds.attrs = {
-        **attrs,
         "model": gust.spectrum,
         "sigma": gust.sigma,
         "scale_length": gust.scale_length,
@@ -200,5 +234,8 @@ def rotational_spectrum_study(
         "truncation_error": sampling.truncation_error,
         "resolution_error": sampling.resolution_error,
         "gust_field": repr(field),
+        "gust_spectrum": f"{gust.spectrum} turbulence field, L = {gust.scale_length:g} m, "
+                         f"convected at {inflow:g} m/s",
+        "gust_sigma": gust.sigma,
     }
     return ds
