@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from rotorrandom import options
+from rotorrandom.commands.output import psd_convention_option
 from rotorrandom.commands.staging import stage_output
 
 __all__ = ["command"]
@@ -48,23 +49,27 @@ __all__ = ["command"]
 @click.option("--channel", "channel_map", multiple=True, metavar="STANDARD=NAME",
               help="Map a standard channel (flapping, azimuth_pulse, root_strain_1, "
                    "root_strain_2, hotwire_1, hotwire_2) to this record's name; repeatable.")
+@psd_convention_option()
 def command(records: Path, case: str | None, lock_number: float | None,
             advance_ratio: float | None, out: Path, samples_per_rev: int,
             resolution: float, random_error: float, repair: str, methods: tuple[str, ...],
             omega_max: float, nodes: int, seed: int, bootstrap: int,
-            channel_map: tuple[str, ...]) -> None:
+            channel_map: tuple[str, ...], psd_convention: str) -> None:
     """Analyse RECORDS (NetCDF, CSV or UFF 58) of a see-saw rotor test.
 
     The file's content must be what its suffix says; a UFF file is checked for
     data sets cut short; CSV unit labels are converted ('flapping [deg]' to
     radians) or refused. The rotor's Lock number and advance ratio come from
-    --lock-number/--advance-ratio, else the record's attributes, else --case.
+    --lock-number/--advance-ratio, else the record's attributes, else --case. The
+    spectra are written and drawn in --psd-convention (one-sided: per Hz at the
+    record's rotor speed).
     """
     from rotorrandom.commands._common import echo_written, user_errors
     from rotorrandom.errors import RecordError
     from rotorrandom.experiment.formats import read_records
     from rotorrandom.plotting.experiment import airload_figure, spectra_figure
     from rotorrandom.results import load_dataset, save_dataset, save_figure
+    from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.analysis import analysis_study
 
     channels = {}
@@ -92,7 +97,21 @@ def command(records: Path, case: str | None, lock_number: float | None,
             except Exception as exc:  # h5netcdf/h5py raise many kinds on a damaged file
                 raise RecordError(f"{records.parent / 'truth.nc'}: not a readable NetCDF file "
                                   f"({type(exc).__name__}: {exc})") from None
-    analysis, fit = study.analysis, study.fit
+    fit = study.fit
+    speed = float(study.analysis.attrs["rotor_speed"])
+    with user_errors(f"{records}: "):
+        analysis = apply_psd_convention(study.analysis, psd_convention, rotor_speed=speed)
+        airloads = {method: apply_psd_convention(res, psd_convention, rotor_speed=speed)
+                    for method, res in study.airloads.items()}
+    held = truth.attrs.get("psd_convention", "two-sided-rad") if truth is not None else None
+    if held is not None and held != psd_convention:
+        if held != "two-sided-rad":
+            click.echo(f"{records.parent / 'truth.nc'} is {held}: not drawn on the "
+                       f"{psd_convention} figure (rerun rig with --psd-convention "
+                       f"{psd_convention})")
+            truth = None
+        else:
+            truth = apply_psd_convention(truth, psd_convention, rotor_speed=speed)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(analysis, out / "analysis.nc")
     save_figure(spectra_figure(analysis), out / "spectra.png", dpi=110)
@@ -102,34 +121,51 @@ def command(records: Path, case: str | None, lock_number: float | None,
     if "scale_length" in analysis.attrs:
         click.echo(f"hot-wire scale length {analysis.attrs['scale_length']:.3g} "
                    f"+- {analysis.attrs['scale_length_error']:.2g} m (IEC exponential coherence)")
-    outputs = [str(name) for name in fit["output"].values]
-    click.echo(f"airload inference, Lock number {fit.attrs['lock_number']:g} (from the "
-               f"{fit.attrs['lock_number_source']}), advance ratio "
-               f"{fit.attrs['advance_ratio']:g} (from the {fit.attrs['advance_ratio_source']}), "
-               f"outputs {outputs}:")
-    for method, res in study.airloads.items():
+    for method, res in airloads.items():
         save_dataset(res, out / f"airload_{method}.nc")
-        variances = ", ".join(
-            f"{inp} {float(res['band_variance'].sel(input=inp)):.3g} "
-            f"[{float(res['band_variance_lower'].sel(input=inp)):.3g}, "
-            f"{float(res['band_variance_upper'].sel(input=inp)):.3g}]"
-            for inp in res["input"].values
-        )
-        click.echo(f"  {method:>9}: {_fits(fit, 'inference', method)}; "
-                   f"band variance {variances} rad^2")
-    if "prediction" in fit["stage"].values:
-        click.echo("Section 5.1: responses predicted from the measured airload spectra:")
-        for method in study.airloads:
-            click.echo(f"  {method:>9}: {_fits(fit, 'prediction', method)}")
-    save_figure(airload_figure(study.airloads, truth), out / "airload.png", dpi=110)
+    _fit_tables(records, fit, airloads, out)
+    save_figure(airload_figure(airloads, truth), out / "airload.png", dpi=110)
     echo_written(out)
 
 
-def _fits(fit, stage: str, method: str) -> str:
-    """``name chi2/dof .., LSD .. dB; ...`` of one stage and method of the study's ``fit``."""
-    sel = fit.sel({"stage": stage, "method": method})  # dict: sel has its own method=
-    return "; ".join(
-        f"{name} chi2/dof {float(sel['chi2_per_dof'].sel(output=name)):.2f}, "
-        f"LSD {float(sel['log_spectral_distance_db'].sel(output=name)):.2f} dB"
-        for name in fit["output"].values
-    )
+def _fit_tables(records: Path, fit, airloads: dict, out: Path) -> None:
+    """The inference (and prediction) goodness of fit and band variances, one row per method."""
+    from rotorrandom.commands.output import Column, Table, emit_table
+
+    outputs = [str(name) for name in fit["output"].values]
+    inputs = [str(name) for name in next(iter(airloads.values()))["input"].values]
+    rotor = (f"Lock number {fit.attrs['lock_number']:g} (from the "
+             f"{fit.attrs['lock_number_source']}), advance ratio {fit.attrs['advance_ratio']:g} "
+             f"(from the {fit.attrs['advance_ratio_source']})")
+    goodness = [c for name in outputs for c in (Column(f"{name} chi2/dof", "1", ".2f"),
+                                                Column(f"{name} LSD", "dB", ".2f"))]
+
+    def scores(stage: str, method: str) -> list[float]:
+        sel = fit.sel({"stage": stage, "method": method})  # dict: sel has its own method=
+        return [v for name in outputs for v in (
+            float(sel["chi2_per_dof"].sel(output=name)),
+            float(sel["log_spectral_distance_db"].sel(output=name)))]
+
+    emit_table(Table(
+        "airload_inference",
+        f"Airload inference from {records.name}: {rotor}; band variance of the inferred "
+        "angle-of-attack spectra with 95 % bootstrap bounds",
+        [Column("method", "-", "s"), *goodness,
+         *(c for name in inputs for c in (Column(f"{name} band variance", "rad^2", ".3g"),
+                                          Column(f"{name} lower", "rad^2", ".3g"),
+                                          Column(f"{name} upper", "rad^2", ".3g")))],
+        [(method, *scores("inference", method),
+          *(float(res[key].sel(input=name)) for name in inputs
+            for key in ("band_variance", "band_variance_lower", "band_variance_upper")))
+         for method, res in airloads.items()],
+        ["chi2/dof: the fit of the measured response spectra (1 is a fit within their "
+         "sampling error); LSD: log spectral distance"],
+    ), out)
+    if "prediction" in fit["stage"].values:
+        emit_table(Table(
+            "airload_prediction",
+            f"Section 5.1: responses of {records.name} predicted from the measured airload "
+            f"spectra, {rotor}",
+            [Column("method", "-", "s"), *goodness],
+            [(method, *scores("prediction", method)) for method in airloads],
+        ), out)

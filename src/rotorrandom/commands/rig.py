@@ -7,6 +7,7 @@ from pathlib import Path
 import click
 
 from rotorrandom import options
+from rotorrandom.commands.output import psd_convention_option
 from rotorrandom.commands.staging import stage_output
 
 __all__ = ["command"]
@@ -26,20 +27,26 @@ __all__ = ["command"]
 @click.option("--seed", type=int, default=None, help="Override [record] seed of the case.")
 @click.option("--figure/--no-figure", default=True, show_default=True,
               help="Also write records.png (first revolutions of each channel).")
+@psd_convention_option()
 def command(case: str, out: Path, formats: tuple[str, ...], revolutions: int | None,
-            seed: int | None, figure: bool) -> None:
+            seed: int | None, figure: bool, psd_convention: str) -> None:
     """Teeter angle, root strains, 1/rev pulse and hot-wire records of the virtual rig.
 
     CASE is a rig TOML file or a packaged case name (default: the packaged "rig",
-    rig_default.toml).
+    rig_default.toml). The true input spectra (truth.nc) are written in
+    --psd-convention (one-sided: per Hz at the rig's rotor speed).
     """
     from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.experiment.formats import SUFFIX, write_records
     from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.rig import rig_study
 
     with user_errors():
         record, truth = rig_study(case, revolutions=revolutions, seed=seed)
+        truth = apply_psd_convention(truth, psd_convention,
+                                     rotor_speed=float(record.attrs["rotor_speed"]))
     out.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
         write_records(record, out / f"records{SUFFIX[fmt]}")
@@ -49,11 +56,17 @@ def command(case: str, out: Path, formats: tuple[str, ...], revolutions: int | N
 
         save_figure(records_figure(record), out / "records.png", dpi=110)
     a = record.attrs
-    click.echo(
-        f"rig: {a['revolutions']} revolutions at {a['rotor_speed']:g} rad/s, "
-        f"{a['samples_per_rev']} samples/rev ({a['sample_rate']:.1f} Hz); Lock number "
-        f"{a['lock_number']:g}, advance ratio {a['advance_ratio']:g}, tunnel speed "
-        f"{a['mean_speed']:.2f} m/s, scale length {a['scale_length']:g} m, probes "
-        f"{a['probe_separation']:.3f} m apart"
-    )
+    emit_table(Table(
+        "rig",
+        f"Virtual Section 5.2 rig, case {case}: {a['revolutions']} revolutions of records",
+        [Column("revolutions", "1", "g"), Column("rotor speed", "rad/s", "g"),
+         Column("samples per rev", "1", "g"), Column("sample rate", "Hz", ".1f"),
+         Column("Lock number", "1", "g"), Column("advance ratio", "1", "g"),
+         Column("tunnel speed", "m/s", ".2f"), Column("scale length", "m", "g"),
+         Column("probe separation", "m", ".3f")],
+        [(int(a["revolutions"]), a["rotor_speed"], int(a["samples_per_rev"]), a["sample_rate"],
+          a["lock_number"], a["advance_ratio"], a["mean_speed"], a["scale_length"],
+          a["probe_separation"])],
+        [f"truth.nc: the input spectra, {truth.attrs['psd_convention_description']}"],
+    ), out)
     echo_written(out)

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.cases.rig import RigCase, load_rig_case
 from rotorrandom.errors import RecordError
 from rotorrandom.experiment.analysis import analyze_records
@@ -38,7 +39,7 @@ from rotorrandom.flapping import TeeterRotor
 from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER
 from rotorrandom.options import Repair, TeeterMethod, check_option, choices
 
-__all__ = ["AnalysisStudy", "analysis_study"]
+__all__ = ["AnalysisStudy", "analysis_study", "without_spectrum_attrs"]
 
 #: Record attributes the case supplies where the record does not.
 CALIBRATION = ("strain_per_moment", "probe_separation", "mean_speed")
@@ -167,6 +168,10 @@ def analysis_study(
                     pred[name].values, measured[name].values, float(measured[name].attrs["dof"]),
                     pred[f"{name}_variance"].values,
                 )
+    rotor_attrs = {"rotor_speed": float(analysis.attrs["rotor_speed"]), "lock_number": lock,
+                   "advance_ratio": mu}
+    airloads = {method: _as_written(res).assign_attrs(rotor_attrs)
+                for method, res in airloads.items()}
     dims = ("stage", "method", "output")
     fit = xr.Dataset(
         {
@@ -177,7 +182,53 @@ def analysis_study(
         attrs={"lock_number": lock, "advance_ratio": mu, "lock_number_source": lock_source,
                "advance_ratio_source": mu_source},
     )
-    return AnalysisStudy(analysis=analysis, airloads=airloads, fit=fit)
+    return AnalysisStudy(analysis=without_spectrum_attrs(analysis), airloads=airloads, fit=fit)
+
+
+#: Dataset attributes that describe one spectrum; a result holding several spectra (each
+#: with its own attrs) does not carry them, so a PSD convention applied to its spectra
+#: leaves nothing that says otherwise.
+SPECTRUM_ATTRS = ("sides", "frequency_unit", "units", "long_name", "quantity_unit")
+
+
+def without_spectrum_attrs(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` without the Dataset-level attrs of :data:`SPECTRUM_ATTRS`.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+
+    Returns
+    -------
+    xarray.Dataset
+        A shallow copy; each variable keeps its own ``sides`` and units.
+    """
+    out = ds.copy()
+    out.attrs = {k: v for k, v in ds.attrs.items() if k not in SPECTRUM_ATTRS}
+    return out
+
+
+def _as_written(res: xr.Dataset) -> xr.Dataset:
+    """An inferred airload result with every spectrum marked as one, over a frequency coordinate.
+
+    The hat-function nodes become the frequency coordinate ``omega_node``; the output
+    spectra ``fitted``/``measured`` and the (white) ``noise_floor``, over ``omega``,
+    get the attrs of a two-sided spectrum per rad/rev (their quantity is the teeter
+    angle [rad] or the root moment over I_b Omega^2, both of unit 1), so that
+    :func:`rotorrandom.spectra.conventions.apply_psd_convention` converts them all.
+    """
+    res = without_spectrum_attrs(res).rename({"node": "omega_node"})
+    res["omega_node"].attrs = {**units.frequency_attrs("per rev"),
+                               "long_name": "hat-function nodes of the inferred spectrum "
+                               "[per rev]"}
+    out = units.spectrum_attrs(units.DIMENSIONLESS, "per rev", long_name=(
+        "two-sided output spectral density: teeter [rad^2 per (rad/rev)] or root moment / "
+        "(I_b Omega^2) [1 per (rad/rev)]"))
+    for name in ("fitted", "measured"):
+        res[name].attrs = {**out, "long_name": f"{name} {out['long_name']}"}
+    res["noise_floor"] = res["noise_floor"].broadcast_like(res["fitted"]).assign_attrs(
+        {**out, "long_name": f"white noise floor, {out['long_name']}"})
+    return res
 
 
 #: The rotor's values the inference needs, with the rule that checks each.

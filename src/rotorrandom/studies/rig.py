@@ -9,6 +9,7 @@ import xarray as xr
 
 from rotorrandom.cases.rig import RigCase, load_rig_case
 from rotorrandom.experiment.virtual_rig import rig_truth, run_rig
+from rotorrandom.studies.analysis import without_spectrum_attrs
 
 __all__ = ["rig_study"]
 
@@ -39,11 +40,13 @@ def rig_study(
         The records of :func:`~rotorrandom.experiment.virtual_rig.run_rig`.
     truth : xarray.Dataset
         :func:`~rotorrandom.experiment.virtual_rig.rig_truth` from 0 to the Nyquist
-        frequency of the records (per rev).
+        frequency of the records (per rev), each spectrum with its own attrs; attrs
+        ``rotor_speed`` [rad/s] (to convert it to per Hz).
     """
     rig = case if isinstance(case, RigCase) else load_rig_case(case)
     rig = rig.with_record(revolutions=revolutions, seed=seed)
     record = run_rig(rig)
     nyquist = rig.record.samples_per_rev / 2
-    truth = rig_truth(rig, np.linspace(0, nyquist, TRUTH_POINTS))
+    truth = without_spectrum_attrs(rig_truth(rig, np.linspace(0, nyquist, TRUTH_POINTS)))
+    truth.attrs["rotor_speed"] = float(record.attrs["rotor_speed"])
     return record, truth

@@ -169,7 +169,7 @@ def rotational_spectrum_study(
         ``psd(omega)`` (rotating station) and ``fixed_point_psd(omega)``, two-sided
         per rev in azimuth frequency (``S_psi(nu) = Omega S(Omega nu)``),
         ``psd_ratio(omega)``; at the harmonics 0.5, 1, 2, 3, 4 P (a frequency
-        coordinate ``harmonic``) the two PSDs (``psd_at_harmonic``,
+        coordinate ``omega_harmonic``) the two PSDs (``psd_at_harmonic``,
         ``fixed_point_psd_at_harmonic``) and their ratio ``ratio_at_harmonic``;
         attrs ``variance`` (``sigma^2``),
         ``variance_to_max_frequency`` of both, ``lag_range``, ``lag_step``,
@@ -206,17 +206,19 @@ def rotational_spectrum_study(
             "fixed_point_psd": ("omega", fixed, {**attrs, "long_name": f"{name}, fixed point"}),
             "psd_ratio": ("omega", rotating / np.maximum(fixed, np.finfo(float).tiny),
                           {"units": "1", "long_name": "rotating / fixed-point PSD"}),
-            "psd_at_harmonic": ("harmonic", at_rotating, {
+            "psd_at_harmonic": ("omega_harmonic", at_rotating, {
                 **attrs, "long_name": f"{name}, rotating station at r = {radius:g} m, at nP"}),
-            "fixed_point_psd_at_harmonic": ("harmonic", at_fixed, {
+            "fixed_point_psd_at_harmonic": ("omega_harmonic", at_fixed, {
                 **attrs, "long_name": f"{name}, fixed point, at nP"}),
-            "ratio_at_harmonic": ("harmonic", at_rotating / at_fixed, {
+            "ratio_at_harmonic": ("omega_harmonic", at_rotating / at_fixed, {
                 "units": "1", "long_name": "rotating / fixed-point PSD at the harmonic"}),
         },
         coords={
             "omega": ("omega", nu, units.frequency_attrs("per rev")),
             # a frequency coordinate: converted with the spectra (to Hz, one-sided per Hz)
-            "harmonic": ("harmonic", harmonics, units.frequency_attrs("per rev")),
+            "omega_harmonic": ("omega_harmonic", harmonics, {
+                **units.frequency_attrs("per rev"),
+                "long_name": "the harmonics 0.5, 1, 2, 3, 4 P [per rev]"}),
         },
     )
     ds.attrs = {
