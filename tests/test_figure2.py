@@ -13,11 +13,13 @@ def test_figure2_command_writes_files_and_table(tmp_path):
             "--sweep-points", "3"]
     result = CliRunner().invoke(main, args)
     assert result.exit_code == 0, result.output
-    assert "report S<0" in result.output
+    assert "report method S < 0 points [1]" in result.output
     assert "stability boundary mu = 2.7435" in result.output
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["advance_ratio_sweep.nc", "advance_ratio_sweep.png", "figure2.nc",
-                     "figure2.png"]
+    assert names == ["advance_ratio_sweep.nc", "advance_ratio_sweep.png",
+                     "advance_ratio_sweep_report.csv", "advance_ratio_sweep_strip.csv",
+                     "figure2.nc", "figure2.png", "figure2_variance.csv",
+                     "figure2_variance_error.csv", "summary.html"]
     ds = load_dataset(out / "figure2.nc")
     assert list(ds["method"].values) == ["constant", "report", "harmonic", "simulation"]
     # the exact variance is the reference: its own error is zero by construction of the

@@ -482,9 +482,10 @@ def test_cli_spectrum_writes_outputs(tmp_path):
         ],
     )
     assert result.exit_code == 0, result.output
-    assert "zero_crossing_rate" in result.output
+    assert "zero up-crossings [1/s]" in result.output
     ds = load_dataset(tmp_path / "spectrum.nc")
-    assert ds.attrs["sides"] == "two"
+    assert ds.psd.attrs["sides"] == "two"
+    assert ds.attrs["psd_convention"] == "two-sided-rad"
     assert float(ds.variance) == pytest.approx(1.0**2, rel=1e-12)
     assert (tmp_path / "spectrum.png").stat().st_size > 1000
     vk = CliRunner().invoke(
