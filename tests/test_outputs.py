@@ -1,15 +1,29 @@
-"""Every NetCDF file a command writes: provenance, CF units, permissions (issue 10, item 6).
+"""Every file a command writes: provenance, CF units, permissions, CSV, summary page.
 
-Each command that writes NetCDF runs once (small settings) through click's
-``CliRunner`` under umask 022; every ``.nc`` it wrote is opened with xarray and
-checked for ``Conventions``, the provenance attributes, a ``units`` attribute
-that UDUNITS-2 (``cf_units``) parses on every coordinate and variable, and mode
-0644. Written against the command-line interface only (names and options).
+Each command runs once (small settings) through click's ``CliRunner`` under
+umask 022 (issue 10, item 6; issue 16):
+
+- every ``.nc`` it wrote is opened with xarray and checked for ``Conventions``,
+  the provenance attributes, a ``units`` attribute that UDUNITS-2 (``cf_units``)
+  parses on every coordinate and variable, and mode 0644;
+- a command that writes two-sided spectra runs a second time with
+  ``--psd-convention one-sided-hz``: each spectrum there integrates over its
+  cyclic frequency to the variance of the two-sided one over omega (1e-12: the
+  same trapezoid sums, scaled by 4 pi / 2 pi), keeps its quantity unit, and the
+  file says its convention;
+- every CSV has ``name [unit]`` on every column;
+- its ``summary.html`` is static (no script, no network address), links only
+  files that exist, lists every NetCDF variable with its unit, renders in
+  headless Chromium with every image loaded, and its screenshot is not blank.
+
+Written against the command-line interface only (names and options).
 """
 
 from __future__ import annotations
 
+import csv
 import os
+import re
 import shlex
 import stat
 from pathlib import Path
@@ -73,6 +87,9 @@ RUNS: dict[str, list[str]] = {
 # (analyze reads a case only with --case: the rig's record carries the rotor's values)
 WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "sweep", "manoeuvre",
              "fatigue"}
+# commands that write two-sided spectra, run again with --psd-convention one-sided-hz
+ONE_SIDED = ["spectrum", "spectrum-rotating", "figure2", "bending", "bending-flight", "rig",
+             "analyze", "manoeuvre", "sweep"]
 
 
 @pytest.fixture(scope="module")
@@ -91,6 +108,12 @@ def outputs(tmp_path_factory) -> dict[str, tuple[list[str], Path]]:
             result = runner.invoke(main, args, catch_exceptions=False)
             assert result.exit_code == 0, f"{name}: {result.output}"
             done[name] = (args, tmp / name)
+        for name in ONE_SIDED:
+            args = [a.format(out=tmp / f"{name}-one-sided", tmp=tmp) for a in RUNS[name]]
+            args += ["--psd-convention", "one-sided-hz"]
+            result = runner.invoke(main, args, catch_exceptions=False)
+            assert result.exit_code == 0, f"{name} one-sided: {result.output}"
+            done[f"{name}-one-sided"] = (args, tmp / f"{name}-one-sided")
     finally:
         os.umask(old)
     return done
@@ -190,3 +213,111 @@ def test_per_rev_is_dimensionless_and_rad_per_second_keeps_its_radian():
     assert "per rev" in attrs["long_name"]
     with pytest.raises(ValueError, match="frequency_unit = 'rpm'"):
         units.frequency("rpm")
+
+
+# ------------------------------------------------------------- PSD conventions (issue 16)
+def _two_sided(ds: xr.Dataset) -> list[str]:
+    return [str(n) for n in ds.data_vars if ds[n].attrs.get("sides") == "two"]
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_every_command_writing_spectra_offers_both_conventions(outputs, name):
+    writes = any(_two_sided(ds) for _, _, ds in _datasets(outputs, name)) if list(
+        outputs[name][1].rglob("*.nc")) else False
+    assert not writes or name in ONE_SIDED, f"{name} writes two-sided spectra"
+
+
+def _variance(da: xr.DataArray, dim: str) -> np.ndarray:
+    """Trapezoid variance of a spectrum on its grid: both half-lines if it holds them."""
+    values = np.real(da.transpose(dim, ...).values)
+    x = da[dim].values
+    if x.min() < 0 or da.attrs.get("sides") == "one":
+        return np.trapezoid(values, x, axis=0)
+    return 2.0 * np.trapezoid(values, x, axis=0)  # an even spectrum given on omega >= 0
+
+
+@pytest.mark.parametrize("name", ONE_SIDED)
+def test_one_sided_output_keeps_the_variance_and_the_quantity_unit(outputs, name):
+    from rotorrandom.spectra.conventions import quantity_unit
+
+    _, two_out = outputs[name]
+    _, one_out = outputs[f"{name}-one-sided"]
+    compared = 0
+    for path in sorted(two_out.rglob("*.nc")):
+        with xr.open_dataset(path, engine="h5netcdf") as two, xr.open_dataset(
+                one_out / path.relative_to(two_out), engine="h5netcdf") as one:
+            assert one.attrs["psd_convention"] == "one-sided-hz", path.name
+            for var in _two_sided(two):
+                g = one[var]
+                assert g.attrs["sides"] == "one", (path.name, var)
+                assert quantity_unit(g) == quantity_unit(two[var]), (path.name, var)
+                assert _parses(g.attrs["units"]), g.attrs["units"]
+                fdim = next(d for d in g.dims if "frequency_unit" in one[d].attrs)
+                odim = next(d for d in two[var].dims if d not in g.dims)
+                assert one[fdim].attrs["frequency_unit"] in ("Hz", "cycles/rev")
+                want, got = _variance(two[var], odim), _variance(g, fdim)
+                finite = np.isfinite(want)
+                scale = np.max(np.abs(want[finite]), initial=0.0)
+                if scale == 0:
+                    continue
+                # the same trapezoid sums, scaled by 4 pi over 2 pi: rounding only
+                np.testing.assert_allclose(got[finite], want[finite], rtol=1e-12,
+                                           atol=1e-12 * scale, err_msg=f"{path.name}: {var}")
+                compared += 1
+    assert compared, f"{name}: no spectrum compared"
+
+
+# ------------------------------------------------------------- CSV tables (issue 16)
+_HEADER = re.compile(r"^.+ \[[^\[\]]+\]$")
+
+
+@pytest.mark.parametrize("name", list(RUNS))
+def test_every_csv_column_carries_a_unit(outputs, name):
+    for path in sorted(outputs[name][1].rglob("*.csv")):
+        with path.open(newline="", encoding="utf-8") as handle:
+            rows = list(csv.reader(handle))
+        assert rows, path
+        header = rows[0]
+        if path.name == "records.csv":  # the rig's record: its own documented format
+            continue
+        bad = [h for h in header if not _HEADER.match(h)]
+        assert not bad, f"{path.name}: columns without [unit]: {bad}"
+        assert all(len(r) == len(header) for r in rows[1:]), path.name
+
+
+# ------------------------------------------------------------- summary page (issue 16)
+@pytest.mark.parametrize("name", list(RUNS))
+def test_summary_page_is_static_and_links_only_its_files(outputs, name):
+    out = outputs[name][1]
+    page = out / "summary.html"
+    assert page.is_file(), f"{name} wrote no summary.html"
+    text = page.read_text(encoding="utf-8")
+    assert "<script" not in text.lower()
+    assert not re.search(r"(src|href)=\"(https?:)?//", text), "a network address"
+    for link in re.findall(r'(?:src|href)="([^"]+)"', text):
+        assert (out / link).is_file(), f"{name}: {link} linked but missing"
+    pngs = {p.relative_to(out).as_posix() for p in out.rglob("*.png")}
+    assert pngs <= set(re.findall(r'<img src="([^"]+)"', text)), "a figure not shown"
+    for _, path, ds in _datasets(outputs, name) if list(out.rglob("*.nc")) else ():
+        if "/" in path.relative_to(out).as_posix():
+            continue  # a sweep's point files: listed, not described
+        for var in [*ds.coords, *ds.data_vars]:
+            unit = ds[var].attrs.get("units")
+            if unit is not None:
+                assert f"<td>{var}</td>" in text, f"{path.name}: {var} not on the page"
+
+
+@pytest.mark.parametrize("name", ["bending", "fatigue", "figure2", "analyze", "sweep"])
+def test_summary_page_renders_in_chromium_with_every_image(outputs, name, tmp_path):
+    from browser import render, screenshot
+
+    out = outputs[name][1]
+    page = out / "summary.html"
+    seen = render(page)
+    assert seen.broken == [], f"images that did not load: {seen.broken}"
+    assert seen.images == len(list(out.rglob("*.png")))
+    shot = screenshot(page, tmp_path / "shot.png")
+    rgb = shot[..., :3]
+    ink = np.mean(np.any(rgb < 0.8, axis=-1))  # share of pixels that are not near white
+    assert ink > 0.02, f"the screenshot is blank ({ink:.3%} ink)"
+    assert float(rgb.std()) > 0.05

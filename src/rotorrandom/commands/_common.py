@@ -40,10 +40,14 @@ def echo_written(out: Path) -> None:
 
     ``out`` may be the staging folder of ``--out`` (:mod:`rotorrandom.commands.staging`);
     the folder printed is then the ``--out`` folder the files will be moved to when
-    the command returns.
+    the command returns, with the ``summary.html`` the group writes then
+    (:mod:`rotorrandom.commands.summary`).
     """
     written = sorted(p.name for p in Path(out).iterdir() if not p.name.startswith("."))
-    click.echo(f"wrote {', '.join(written)} to {final_folder(out)}")
+    final = final_folder(out)
+    if final != Path(out):  # staged: the group adds the run's page when the command succeeds
+        written = sorted({*written, "summary.html"})
+    click.echo(f"wrote {', '.join(written)} to {final}")
 
 
 def out_option(help_text: str = "Folder for the PNG and NetCDF files.") -> Callable:

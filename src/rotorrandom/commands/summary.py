@@ -2,17 +2,17 @@
 
 When a command succeeds, the ``rotorrandom`` group (:mod:`rotorrandom.cli`) calls
 :func:`write_summary` on each of its ``--out`` folders before the files are moved
-into place, so the page lists exactly the files of the run. The page holds
+into place, so the page lists exactly the files of the run. The page holds, in this order,
 
-- the run: command line, date, package and library versions, PSD convention;
+- the run: command line, date, package and library versions, machine;
+- the tables the command printed (:func:`rotorrandom.commands.output.emit_table`),
+  with a unit on every column and a link to each CSV;
+- the figures (every PNG of the folder);
 - the case: each case file as given, and as resolved with every default filled
   in (:func:`rotorrandom.cases.kinds.resolved_toml`, what ``rotorrandom check``
   prints);
-- the tables the command printed (:func:`rotorrandom.commands.output.emit_table`),
-  with a unit on every column and a link to each CSV;
-- the figures (every PNG of the folder) and
 - every file, with its size; for each NetCDF file, its variables and coordinates
-  with their units and long names.
+  with their units and long names, and the PSD convention it holds.
 
 It is one static file: no script, no network, no external font or style sheet;
 images are linked by relative path (they sit beside it), so the folder can be
@@ -53,7 +53,9 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 tr.units th { background: #f4f6f9; font-weight: normal; font-style: italic; }
 pre { background: #f6f6f6; border: 1px solid #ddd; padding: .5em; overflow-x: auto;
       font-size: .85em; white-space: pre-wrap; }
-figure { margin: 1em 0; }
+div.figures { display: grid; grid-template-columns: repeat(auto-fill, minmax(32em, 1fr));
+              gap: 1em; }
+figure { margin: 0; }
 figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: .9em; color: #333; }
 dl.run dt { font-weight: bold; float: left; clear: left; width: 11em; }
@@ -205,15 +207,7 @@ def summary_html(
         f"<dt>libraries</dt><dd>{_e(_versions())}</dd>",
         f"<dt>machine</dt><dd>{_e(platform.platform())}, {os.cpu_count()} cores</dd>",
         "</dl>",
-        "<h2>Case</h2>",
     ]
-    if not cases:
-        parts.append(f"<p>No case file: the inputs are the command line, "
-                     f"<code>{_e(command or '')}</code>.</p>")
-    for path, text in cases.items():
-        parts += [f"<h3>as given: {_e(path)}</h3>", f"<pre>{_e(text)}</pre>",
-                  "<h3>as resolved, every default filled in (rotorrandom check)</h3>",
-                  f"<pre>{_e(_resolved(path))}</pre>"]
     if tables:
         parts.append("<h2>Tables</h2>")
         names = set(rel)
@@ -222,9 +216,18 @@ def summary_html(
             parts.append(_table_html(table, csv_name if csv_name in names else None))
     images = [r for r in rel if r.lower().endswith((".png", ".svg", ".jpg", ".jpeg"))]
     if images:
-        parts.append("<h2>Figures</h2>")
-        parts += [f'<figure><img src="{_e(r)}" alt="figure {_e(r)}">'
+        parts.append('<h2>Figures</h2>\n<div class="figures">')
+        parts += [f'<figure><a href="{_e(r)}"><img src="{_e(r)}" alt="figure {_e(r)}"></a>'
                   f"<figcaption>{_e(r)}</figcaption></figure>" for r in images]
+        parts.append("</div>")
+    parts.append("<h2>Case</h2>")
+    if not cases:
+        parts.append(f"<p>No case file: the inputs are the command line, "
+                     f"<code>{_e(command or '')}</code>.</p>")
+    for path, text in cases.items():
+        parts += [f"<h3>as given: {_e(path)}</h3>", f"<pre>{_e(text)}</pre>",
+                  "<h3>as resolved, every default filled in (rotorrandom check)</h3>",
+                  f"<pre>{_e(_resolved(path))}</pre>"]
     parts.append("<h2>Files</h2>\n<table><thead><tr><th>file</th><th>size</th></tr></thead>"
                  "<tbody>")
     parts += [f'<tr><td><a href="{_e(r)}">{_e(r)}</a></td><td class="num">{_size(p)}</td></tr>'
