@@ -133,3 +133,13 @@ def test_bad_inputs_name_the_field():
     wrong = xr.DataArray([1.0], name="s", attrs={"units": "Pa", "frequency_unit": "rad/s"})
     with pytest.raises(InputError, match="not a spectral density"):
         quantity_unit(wrong)
+
+
+def test_a_coordinate_without_attrs_takes_the_spectrum_frequency_unit():
+    omega = np.linspace(-3.0, 3.0, 7)
+    da = xr.DataArray(np.ones(7), dims="omega", coords={"omega": omega}, name="s",
+                      attrs=units.spectrum_attrs("m", "rad/s"))
+    one = to_one_sided_hz(da)
+    np.testing.assert_allclose(one["frequency"].values, omega[3:] / (2 * np.pi))
+    assert one.attrs["units"] == "m2/Hz"
+    assert "frequency_unit" not in da["omega"].attrs  # the input is not changed

@@ -104,9 +104,19 @@ def quantity_unit(da: xr.DataArray) -> str:
 
 
 def _frequency_dim(ds: xr.Dataset, name: str) -> str:
-    """The dimension of variable ``name`` that is its frequency coordinate."""
+    """The dimension of variable ``name`` that is its frequency coordinate.
+
+    A coordinate without a ``frequency_unit`` attribute gets the spectrum's (in
+    place: ``ds`` is the function's own copy).
+    """
     var = ds[name]
     found = [d for d in var.dims if d in ds.coords and "frequency_unit" in ds[d].attrs]
+    if not found and "frequency_unit" in var.attrs:
+        # a coordinate without attrs: the one dim named like a frequency, in the
+        # spectrum's own frequency unit
+        found = [d for d in var.dims if "omega" in str(d) or "frequency" in str(d)]
+        if len(found) == 1 and found[0] in ds.coords:
+            ds[found[0]].attrs["frequency_unit"] = var.attrs["frequency_unit"]
     if len(found) != 1:
         raise InputError(
             f"{name}: a two-sided spectrum needs exactly one frequency coordinate (a "
@@ -156,9 +166,7 @@ def apply_psd_convention(
     if rotor_speed is not None and not (np.isfinite(rotor_speed) and rotor_speed > 0):
         raise InputError(f"rotor_speed = {rotor_speed!r}: allowed is a positive number [rad/s]")
     if isinstance(result, xr.DataArray):
-        name = result.name or "psd"
-        return apply_psd_convention(result.to_dataset(name=name), convention,
-                                    rotor_speed=rotor_speed)[name]
+        return _convert_array(result, convention, rotor_speed)
     ds = result.copy()
     ds.attrs["psd_convention"] = convention
     ds.attrs["psd_convention_description"] = PSD_CONVENTION_LABEL[convention]
@@ -172,6 +180,24 @@ def apply_psd_convention(
     for dim, names in by_dim.items():
         ds = _convert_dim(ds, dim, names, rotor_speed)
     return ds
+
+
+def _convert_array(
+    da: xr.DataArray, convention: PsdConvention, rotor_speed: float | None
+) -> xr.DataArray:
+    """A DataArray through the Dataset path; its bounds (coordinates along the frequency
+    in its own unit, e.g. ``lower``/``upper`` confidence limits) are converted with it."""
+    name = str(da.name) if da.name is not None else "psd"
+    da = da.rename(name)
+    dims = {d for d in da.dims if d in da.coords and "frequency_unit" in da[d].attrs}
+    bounds = {
+        str(c): da[c].copy(data=da[c].values).assign_attrs(da.attrs) for c in da.coords
+        if c not in da.dims and set(da[c].dims) & (dims or set(da.dims))
+        and da[c].attrs.get("units", da.attrs.get("units")) == da.attrs.get("units")
+    }
+    ds = da.assign_coords(bounds).to_dataset()
+    out = apply_psd_convention(ds, convention, rotor_speed=rotor_speed)
+    return out[name].assign_attrs(psd_convention=convention)
 
 
 def _convert_dim(
@@ -205,7 +231,10 @@ def _convert_dim(
         converted.attrs = {**keep, **units.spectrum_attrs(qunit, target, sides="one",
                                                           long_name=long_name),
                            "quantity_unit": qunit}
-        ds[name] = converted
+        if name in ds.coords:  # the bounds of a spectrum, held as its coordinates
+            ds = ds.assign_coords({name: converted})
+        else:
+            ds[name] = converted
     new = _new_name(dim, ds)
     coord_attrs = {k: v for k, v in ds[dim].attrs.items()
                    if k not in ("units", "long_name", "frequency_unit")}

@@ -15,7 +15,7 @@ from rotorrandom.options import FrequencyUnit, TailRule
 from rotorrandom.quantities import check_number
 from rotorrandom.spectra._checks import _frequency_label, _omega_array
 from rotorrandom.spectra.base import Spectrum, _DerivedSpectrum, _rational_moment
-from rotorrandom.spectra.conventions import quantity_unit
+from rotorrandom.spectra.conventions import apply_psd_convention
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
 
@@ -296,19 +296,9 @@ def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None)
     elif isinstance(spectrum, xr.DataArray):
         if spectrum.attrs.get("sides") != "two" or "omega" not in spectrum.dims:
             raise InputError("spectrum: a DataArray must be two-sided over 'omega'")
-        da = spectrum.sel(omega=spectrum.omega >= 0)
-        f = da.omega.values / (2.0 * np.pi)
-        unit = da.attrs.get("frequency_unit", "per rev")
-        qunit = quantity_unit(da)  # kept: Pa2/(rad s-1) becomes Pa2/Hz (issue 16)
-        out = 4.0 * np.pi * da
-        bounds = {k: 4.0 * np.pi * da[k] for k in ("lower", "upper") if k in da.coords}
-        out = out.assign_coords(bounds).rename(omega="frequency").assign_coords(
-            frequency=("frequency", f, units.frequency_attrs(_frequency_label(unit))))
-        out.attrs = {
-            **da.attrs,
-            **units.spectrum_attrs(qunit, _frequency_label(unit), sides="one"),
-        }
-        return out
+        # one conversion for a result and a DataArray (issue 16): keeps the quantity
+        # unit (Pa2/(rad s-1) becomes Pa2/Hz) and converts lower/upper bounds with it
+        return apply_psd_convention(spectrum, "one-sided-hz")
     else:
         raise InputError(f"spectrum must be a Spectrum or DataArray; got {type(spectrum).__name__}")
     if np.any(f < 0):
