@@ -46,7 +46,12 @@ __all__ = ["GustCase"]
 
 
 class GustCase(CaseModel):
-    """The ``[gust]`` table (every key optional)."""
+    """The ``[gust]`` table (every key optional); its defaults are every command's gust defaults.
+
+    ``rotorrandom spectrum`` takes the defaults of its gust options from these fields
+    (``GustCase.model_fields``), so a blade case without a ``[gust]`` table and the
+    spectrum command without options describe the same gust.
+    """
 
     spectrum: GustSpectrum = "first-order"
     component: GustComponent = "vertical"

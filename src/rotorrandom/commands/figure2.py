@@ -142,6 +142,7 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
         _figure2_tables(ds, out)
         sweep = advance_ratio_comparison(lock_number, FirstOrder(bandwidth=bandwidth),
                                          points=sweep_points, progress=progress)
+        sweep = apply_psd_convention(sweep, psd_convention)  # no spectra: says which, only
     _sweep_tables(sweep, bandwidth, out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "figure2.nc")

@@ -45,8 +45,9 @@ def command(case: str, out: Path, formats: tuple[str, ...], revolutions: int | N
 
     with user_errors():
         record, truth = rig_study(case, revolutions=revolutions, seed=seed)
-        truth = apply_psd_convention(truth, psd_convention,
-                                     rotor_speed=float(record.attrs["rotor_speed"]))
+        speed = float(record.attrs["rotor_speed"])
+        truth = apply_psd_convention(truth, psd_convention, rotor_speed=speed)
+        record = apply_psd_convention(record, psd_convention, rotor_speed=speed)  # says which
     out.mkdir(parents=True, exist_ok=True)
     for fmt in formats:
         write_records(record, out / f"records{SUFFIX[fmt]}")
