@@ -34,7 +34,8 @@ def test_success_moves_every_file_into_out(tmp_path):
     out = tmp_path / "new" / "deeper"
     result = _run([*SPECTRUM, "--out", str(out)])
     assert result.exit_code == 0, result.output
-    assert sorted(p.name for p in out.iterdir()) == ["spectrum.nc", "spectrum.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["spectrum.nc", "spectrum.png",
+                                                     "spectrum_statistics.csv", "summary.html"]
     assert f"to {out}" in result.output  # the --out folder, not the staging folder
     assert _leftovers(tmp_path) == []
 

@@ -31,7 +31,8 @@ from rotorrandom.cases.base import read_toml, resolve_case, validate
 from rotorrandom.errors import CaseError
 from rotorrandom.options import CaseKindName, check_option
 
-__all__ = ["CASE_KINDS", "CaseKind", "CheckedCase", "check_case", "detect_kind", "resolved_toml"]
+__all__ = ["CASE_KINDS", "CaseKind", "CheckedCase", "check_case", "detect_kind", "field_unit",
+           "resolved_toml"]
 
 
 @dataclass(frozen=True)
@@ -160,10 +161,27 @@ def check_case(case: str | os.PathLike[str], kind: str | None = None) -> Checked
     return CheckedCase(found, path, model, found.build(model, path))
 
 
+def field_unit(field: Any) -> str:
+    """The unit a schema field declares (``Quantity.annotated``), or ``""``.
+
+    Parameters
+    ----------
+    field : pydantic.fields.FieldInfo or None
+
+    Returns
+    -------
+    str
+    """
+    extra = getattr(field, "json_schema_extra", None)
+    return str(extra.get("unit", "")) if isinstance(extra, dict) else ""
+
+
 def resolved_toml(case: BaseModel) -> str:
     """A validated case as TOML text, defaults filled in; absent keys as comments.
 
-    Reading the text back gives the same case (``tests/test_case_files.py`` checks it).
+    Every key whose schema declares a unit is followed by it as a comment
+    (``rotor_speed = 23.1  # [rad s-1]``). Reading the text back gives the same
+    case (``tests/test_case_files.py`` checks it).
 
     Parameters
     ----------
@@ -176,19 +194,25 @@ def resolved_toml(case: BaseModel) -> str:
     """
     data = case.model_dump(mode="json")
     top = {k: v for k, v in data.items() if not isinstance(v, dict)}
-    lines = _key_lines(top)
+    lines = _key_lines(top, type(case))
     for table, values in data.items():
         if isinstance(values, dict):
-            lines += ["", f"[{table}]", *_key_lines(values)]
+            lines += ["", f"[{table}]", *_key_lines(values, type(getattr(case, table, None)))]
     return "\n".join(lines).strip() + "\n"
 
 
-def _key_lines(values: dict[str, Any]) -> list[str]:
-    """``key = value`` lines (lists inline); a None value (absent key) as a comment."""
-    return [
-        f"# {key} = (absent)" if value is None else f"{_toml_key(key)} = {_toml_value(value)}"
-        for key, value in values.items()
-    ]
+def _key_lines(values: dict[str, Any], model: Any = None) -> list[str]:
+    """``key = value`` lines (lists inline), with the unit as a comment; None (absent) as one."""
+    fields = getattr(model, "model_fields", {})
+    lines = []
+    for key, value in values.items():
+        unit = field_unit(fields.get(key))
+        if value is None:
+            lines.append(f"# {key} = (absent)" + (f" [{unit}]" if unit else ""))
+        else:
+            lines.append(f"{_toml_key(key)} = {_toml_value(value)}"
+                         + (f"  # [{unit}]" if unit else ""))
+    return lines
 
 
 def _toml_key(key: str) -> str:

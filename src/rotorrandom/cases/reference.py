@@ -19,7 +19,7 @@ from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 from pydantic_core import PydanticUndefined
 
-from rotorrandom.cases.kinds import CASE_KINDS
+from rotorrandom.cases.kinds import CASE_KINDS, field_unit
 from rotorrandom.sweep.models import MODELS
 
 __all__ = ["case_reference", "field_rows", "model_reference", "type_name"]
@@ -92,8 +92,7 @@ def _allowed(field: FieldInfo) -> str:
 
 
 def _unit(field: FieldInfo) -> str:
-    extra = field.json_schema_extra if isinstance(field.json_schema_extra, dict) else {}
-    return str(extra.get("unit", ""))
+    return field_unit(field)
 
 
 def _default(field: FieldInfo) -> str:
