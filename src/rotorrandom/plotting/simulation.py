@@ -7,6 +7,8 @@ import xarray as xr
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import figure_title, frequency_axis, psd_label
+
 __all__ = ["ensemble_psd", "ensemble_variance_by_azimuth"]
 
 #: two-sided 95 % normal quantile for the confidence bands
@@ -36,14 +38,19 @@ def _with_band(
 def ensemble_psd(
     result: xr.Dataset, exact: xr.DataArray | None = None, output: str | None = None
 ) -> Figure:
-    """Time-averaged PSD of a simulated ensemble, with its 95 % band, for omega >= 0.
+    """Time-averaged PSD of a simulated ensemble, with its 95 % band, at frequencies >= 0.
+
+    Drawn in the result's PSD convention (two-sided per rad/rev, or one-sided after
+    :func:`rotorrandom.spectra.conventions.apply_psd_convention`) over its own
+    frequency coordinate, labelled with its unit.
 
     Parameters
     ----------
     result : xarray.Dataset
         From :func:`rotorrandom.simulate`.
     exact : xarray.DataArray, optional
-        An exact PSD over ``omega`` (e.g. ``rotorrandom.periodic.harmonic_psd``), drawn as a line.
+        An exact PSD in the same convention over a frequency coordinate (e.g.
+        ``rotorrandom.periodic.harmonic_psd`` over ``omega``), drawn as a line.
     output : str, optional
         Output to draw (default the first).
 
@@ -52,18 +59,20 @@ def ensemble_psd(
     matplotlib.figure.Figure
     """
     name, psd, se = _estimate(result, "psd", output)
-    keep = psd["omega"] >= 0
+    dim, f, xlabel = frequency_axis(psd)
+    keep = f >= 0
     label = f"simulation, {result.attrs.get('realizations')} records"
-    fig, ax = _with_band(
-        psd["omega"][keep].values, psd[keep], se[keep], label, "95 % band (ensemble spread)"
-    )
+    fig, ax = _with_band(f[keep], psd[{dim: keep}], se[{dim: keep}], label,
+                         "95 % band (ensemble spread)")
     if exact is not None:
-        values = np.asarray(exact.values).real.reshape(exact.sizes["omega"], -1)[:, 0]
-        ax.plot(exact["omega"], values, "k--", label="exact")
+        edim, x, _ = frequency_axis(exact)
+        values = np.asarray(exact.transpose(edim, ...).values).real.reshape(x.size, -1)[:, 0]
+        ax.plot(x, values, "k--", label="exact")
     ax.set_yscale("log")
-    ax.set_xlabel("omega [per rev]")
-    ax.set_ylabel(f"two-sided PSD of {name}")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(psd_label(result["psd"], name))
     ax.legend(fontsize=8)
+    ax.set_title(figure_title(f"Ensemble PSD of {name}", result), fontsize=9)
     return fig
 
 
@@ -88,6 +97,7 @@ def ensemble_variance_by_azimuth(result: xr.Dataset, output: str | None = None) 
     ax.plot(azimuth_deg, result["exact_variance_by_azimuth"].sel(output=name), "k--",
             label="exact (periodic Lyapunov)")
     ax.set_xlabel("azimuth [deg]")
-    ax.set_ylabel(f"variance of {name}")
+    ax.set_ylabel(f"variance of {name} [{result['variance_by_azimuth'].attrs.get('units', '1')}]")
     ax.legend(fontsize=8)
+    ax.set_title(figure_title(f"Ensemble variance of {name} by azimuth", result), fontsize=9)
     return fig

@@ -113,8 +113,9 @@ def crossing_figure(counts: xr.Dataset, rice_rate: np.ndarray | None = None) -> 
     if rice_rate is not None:
         ax.plot(a, np.asarray(rice_rate), label="Rice, eq. 2.1.16")
     ax.set_yscale("log")
-    ax.set_xlabel("level")
-    ax.set_ylabel("up-crossings per unit time")
+    ax.set_xlabel(f"level [{counts.level.attrs.get('units', 'unit of the record')}]")
+    ax.set_ylabel("up-crossings "
+                  f"[{counts.rate.attrs.get('units', 'per unit time of the record')}]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     return fig
