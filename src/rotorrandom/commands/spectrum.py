@@ -239,7 +239,7 @@ def _rotating(
         title=figure_title(f"Rotationally sampled {a['model']} turbulence, axial flow "
                            f"{inflow:g} m/s, Omega = {rotor_speed:g} rad/s", ds),
         scale="semilogy",
-        quantity="disk-normal gust velocity",
+        quantity="normal gust velocity",
         rotor_speed=rotor_speed,
     )
     save_figure(fig, out / "spectrum.png")
