@@ -17,3 +17,30 @@ def test_readme_has_python_examples():
 def test_readme_example_runs(index, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     exec(compile(BLOCKS[index], f"README.md[python block {index}]", "exec"), {})
+
+
+# ------------------------------------------------------------- the CLI walkthrough
+WALKTHROUGH = re.search(r"<!-- walkthrough -->\s*```sh\n(.*?)```", README.read_text(), flags=re.S)
+
+
+def test_walkthrough_from_a_case_file_to_a_fatigue_life_runs(tmp_path):
+    """Every line of the README's walkthrough, run by bash with the installed command.
+
+    The lines run as a user types them, in a fresh folder, with ``rotorrandom``
+    the script beside this interpreter (the virtual environment's); each must
+    exit 0, and what the README says each writes must be there afterwards.
+    """
+    import os
+    import subprocess
+    import sys
+
+    assert WALKTHROUGH, "README.md has no '<!-- walkthrough -->' sh block"
+    script = WALKTHROUGH.group(1)
+    bin_dir = os.path.dirname(sys.executable)
+    assert os.path.exists(os.path.join(bin_dir, "rotorrandom")), "rotorrandom not installed"
+    env = {**os.environ, "PATH": bin_dir + os.pathsep + os.environ.get("PATH", "")}
+    done = subprocess.run(["bash", "-euo", "pipefail", "-c", script], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=900, check=False)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    for written in re.findall(r"--out (\S+)", script):
+        assert (tmp_path / written / "summary.html").is_file(), written
