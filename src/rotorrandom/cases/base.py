@@ -61,6 +61,10 @@ PACKAGED_CASES: dict[str, str] = {
     "hingeless": "hingeless.toml",
     "rig": "rig_default.toml",
     "sweep-flapping": "sweep_flapping.toml",
+    "sweep-bending": "sweep_bending.toml",
+    "sweep-forward-flight": "sweep_forward_flight.toml",
+    "sweep-fatigue": "sweep_fatigue.toml",
+    "sweep-rotational": "sweep_rotational.toml",
 }
 
 
@@ -84,8 +88,8 @@ def resolve_case(case: str | os.PathLike[str]) -> Path:
     Parameters
     ----------
     case : path-like or str
-        A TOML file, or ``"articulated"``, ``"hingeless"``, ``"rig"``,
-        ``"sweep-flapping"``.
+        A TOML file, or a name of :data:`PACKAGED_CASES` (``"articulated"``,
+        ``"hingeless"``, ``"rig"``, ``"sweep-flapping"``, ``"sweep-bending"`` ...).
 
     Returns
     -------
@@ -172,6 +176,8 @@ def _describe(model: type[BaseModel], err: dict[str, Any]) -> str:
         return f"{key}: missing required key"
     value = err.get("input")
     msg = str(err["msg"]).removeprefix("Value error, ")
+    if not loc and isinstance(value, dict):  # a check of the whole table: its own words
+        return msg
     return f"{key} = {value!r}: {msg}"
 
 

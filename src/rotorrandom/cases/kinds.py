@@ -83,7 +83,9 @@ CASE_KINDS: dict[str, CaseKind] = {
         "rotorrandom.cases.sweep:SweepFile",
         ("sweep", "grid"),
         ("sweep",),
-        ("sweep-flapping",), builder="rotorrandom.sweep.grid:load_sweep",
+        ("sweep-flapping", "sweep-bending", "sweep-forward-flight", "sweep-fatigue",
+         "sweep-rotational"),
+        builder="rotorrandom.sweep.grid:load_sweep",
     ),
     "blade": CaseKind(
         "blade",

@@ -1,6 +1,7 @@
-"""The sweep-file schema (``[sweep]``, ``[grid]``, ``[fixed]``) and the flapping point schema.
+"""The sweep-file schema (``[sweep]``, ``[grid]``, ``[fixed]``) and the point schemas.
 
-A sweep file (the packaged one is ``sweep-flapping``, ``rotorrandom/data/sweep_flapping.toml``)::
+A sweep file (packaged: ``sweep-flapping``, ``sweep-bending``, ``sweep-forward-flight``,
+``sweep-fatigue``, ``sweep-rotational``; ``rotorrandom/data/sweep_*.toml``)::
 
     [sweep]
     model = "flapping"            # a registered model (rotorrandom.sweep.models)
@@ -24,20 +25,57 @@ bandwidth are checked by the same :class:`~rotorrandom.quantities.Quantity`
 rules as :meth:`~rotorrandom.flapping.FlappingEquation.from_rotor` and
 :class:`~rotorrandom.spectra.FirstOrder`. The points themselves are made by
 :class:`rotorrandom.sweep.SweepDefinition`.
+
+The blade models (``bending``, ``forward-flight``, ``fatigue``) take a blade case
+(``case``: a packaged name or a TOML path, relative to the working folder) and put the
+point's values into its tables before the case is validated
+(:meth:`BladeSweepPoint.blade_case`): ``elements`` and ``method`` into ``[bending]``,
+``gust_*`` into ``[gust]``, ``air_density_factor`` times ``[blade] air_density`` (the
+Lock number is linear in rho), the forward-flight keys into ``[flight]``, the fatigue
+keys into ``[fatigue]``. So the case's own rules check the combination, and the study
+runs on exactly the case a user would write by hand. The ``rotational-sampling``
+model (:class:`RotationalPoint`) takes a gust field and a rotating station.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 from pydantic import Field, field_validator, model_validator
 
 from rotorrandom import units
-from rotorrandom.cases.base import CaseFile, CaseModel
+from rotorrandom.blade.definition import DEFAULT_AIR_DENSITY, ELEMENTS, STATION
+from rotorrandom.cases.base import CaseFile, CaseModel, read_toml, resolve_case, validate
+from rotorrandom.cases.bending import AIR_DENSITY_FACTOR, BladeCaseFile
+from rotorrandom.cases.flight import AZIMUTH_STEPS
+from rotorrandom.errors import RotorRandomError
+from rotorrandom.fatigue.sn_curve import FATIGUE_STRENGTH, FATIGUE_STRENGTH_EXPONENT, KNEE_CYCLES
+from rotorrandom.fatigue.spectral import EXPOSURE_HOURS, ROTOR_SPEED
 from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER, FlappingEquation
-from rotorrandom.options import FlappingSweepMethod
+from rotorrandom.options import (
+    BendingMethod,
+    FatigueMethod,
+    FlappingSweepMethod,
+    FlappingTheory,
+    ForwardFlightInput,
+    GustSpectrum,
+    TurbulenceKind,
+)
+from rotorrandom.response.core import OMEGA_MAX_PER_REV
 from rotorrandom.spectra import FirstOrder
-from rotorrandom.spectra.models import BANDWIDTH
+from rotorrandom.spectra.models import AIRSPEED, BANDWIDTH, GUST_SIGMA, SCALE_LENGTH
 
-__all__ = ["FlappingPoint", "Scalar", "SweepFile", "SweepSection"]
+__all__ = [
+    "BendingPoint",
+    "BladeSweepPoint",
+    "FatiguePoint",
+    "FlappingPoint",
+    "ForwardFlightPoint",
+    "RotationalPoint",
+    "Scalar",
+    "SweepFile",
+    "SweepSection",
+]
 
 #: A value of a grid axis or a fixed parameter, before the model's schema checks it.
 Scalar = bool | int | float | str
@@ -46,7 +84,8 @@ Scalar = bool | int | float | str
 class SweepSection(CaseModel):
     """The ``[sweep]`` table."""
 
-    model: str = Field(description="a registered sweep model (built in: flapping)")
+    model: str = Field(description="a registered sweep model (built in: flapping, bending, "
+                       "forward-flight, fatigue, rotational-sampling)")
     description: str = ""
     imports: list[str] = Field(
         default_factory=list,
@@ -118,3 +157,229 @@ class FlappingPoint(CaseModel):
         """
         equation = FlappingEquation.from_rotor(self.lock_number, self.advance_ratio)
         return equation, FirstOrder(bandwidth=self.bandwidth, intensity=self.intensity)
+
+
+class BladeSweepPoint(CaseModel):
+    """What every blade-model point takes: a blade case and the values put into it.
+
+    A key left absent keeps the case's value. :meth:`blade_case` is the case the
+    point runs: validated when the point is (a bad combination fails before the sweep
+    starts, naming the key and value).
+    """
+
+    case: str = Field(
+        default="articulated",
+        description="blade case: a packaged name (articulated, hingeless) or a TOML path "
+        "(relative to the working folder)",
+    )
+    elements: ELEMENTS.annotated(  # type: ignore[valid-type]
+        optional=True, description="rigid elements ([bending] elements); absent: the case's"
+    ) = None
+    gust_spectrum: GustSpectrum | None = Field(default=None, description="[gust] spectrum")
+    gust_sigma: GUST_SIGMA.annotated(  # type: ignore[valid-type]
+        optional=True, description="[gust] sigma: RMS gust velocity"
+    ) = None
+    scale_length: SCALE_LENGTH.annotated(  # type: ignore[valid-type]
+        optional=True, description="[gust] scale_length (dryden, von-karman)"
+    ) = None
+    airspeed: AIRSPEED.annotated(  # type: ignore[valid-type]
+        optional=True, description="[gust] airspeed that convects the gust (dryden, von-karman)"
+    ) = None
+    bandwidth_per_rev: BANDWIDTH.annotated(  # type: ignore[valid-type]
+        optional=True, description="[gust] bandwidth_per_rev (first-order) [per rev]"
+    ) = None
+    air_density_factor: AIR_DENSITY_FACTOR.annotated(  # type: ignore[valid-type]
+        optional=True,
+        description="multiple of [blade] air_density: scales the Lock number (linear in rho)",
+    ) = None
+
+    def overrides(self) -> dict[str, dict[str, Any]]:
+        """The point's values by case table (``{"gust": {"sigma": 2.0}, ...}``), absent left out.
+
+        Returns
+        -------
+        dict
+        """
+        tables: dict[str, dict[str, Any]] = {
+            "bending": {"elements": self.elements},
+            "gust": {
+                "spectrum": self.gust_spectrum,
+                "sigma": self.gust_sigma,
+                "scale_length": self.scale_length,
+                "airspeed": self.airspeed,
+                "bandwidth_per_rev": self.bandwidth_per_rev,
+            },
+        }
+        return {
+            table: given
+            for table, values in tables.items()
+            if (given := {k: v for k, v in values.items() if v is not None})
+        }
+
+    def blade_case(self) -> BladeCaseFile:
+        """The blade case with the point's values in its tables, validated.
+
+        Returns
+        -------
+        BladeCaseFile
+            Its relative ``table`` paths start at the case file's folder.
+        """
+        path = resolve_case(self.case)
+        data = read_toml(path)
+        for table, values in self.overrides().items():
+            data[table] = {**data.get(table, {}), **values}
+        if self.air_density_factor is not None:
+            blade = dict(data.get("blade", {}))
+            rho = blade.get("air_density", DEFAULT_AIR_DENSITY)
+            if isinstance(rho, int | float) and not isinstance(rho, bool):
+                blade["air_density"] = self.air_density_factor * rho
+            data["blade"] = blade
+        case = validate(BladeCaseFile, data, source=f"{path} with the point's values")
+        case._folder = path.parent
+        self._check(case)
+        return case
+
+    def _check(self, case: BladeCaseFile) -> None:
+        """Checks of the combination beyond the case schema (raise RotorRandomError)."""
+
+    @model_validator(mode="after")
+    def _case_runs(self) -> BladeSweepPoint:
+        try:
+            self.blade_case()
+        except RotorRandomError as exc:
+            raise ValueError(str(exc)) from None
+        return self
+
+
+class BendingPoint(BladeSweepPoint):
+    """One point of a hover bending sweep (:func:`rotorrandom.studies.bending.bending_study`)."""
+
+    method: BendingMethod | None = Field(
+        default=None, description="[bending] method; absent: the case's"
+    )
+
+    def overrides(self) -> dict[str, dict[str, Any]]:
+        """The point's values by case table (with ``[bending] method``).
+
+        Returns
+        -------
+        dict
+        """
+        tables = super().overrides()
+        if self.method is not None:
+            tables["bending"] = {**tables.get("bending", {}), "method": self.method}
+        return tables
+
+
+class ForwardFlightPoint(BladeSweepPoint):
+    """One point of a forward-flight bending sweep
+    (:func:`rotorrandom.studies.forward_flight.forward_flight_study`), keys of ``[flight]``."""
+
+    advance_ratio: ADVANCE_RATIO.annotated()  # type: ignore[valid-type]
+    theory: FlappingTheory | None = Field(default=None, description="[flight] theory")
+    reverse_flow: bool | None = Field(
+        default=None, description="[flight] reverse_flow; absent: the theory's own"
+    )
+    input: ForwardFlightInput | None = Field(default=None, description="[flight] input")
+    azimuth_steps: AZIMUTH_STEPS.annotated(  # type: ignore[valid-type]
+        optional=True, description="[flight] azimuth_steps"
+    ) = None
+
+    def overrides(self) -> dict[str, dict[str, Any]]:
+        """The point's values by case table (with ``[flight]``).
+
+        Returns
+        -------
+        dict
+        """
+        flight = {
+            "advance_ratio": self.advance_ratio,
+            "theory": self.theory,
+            "reverse_flow": self.reverse_flow,
+            "input": self.input,
+            "azimuth_steps": self.azimuth_steps,
+        }
+        return {**super().overrides(),
+                "flight": {k: v for k, v in flight.items() if v is not None}}
+
+    def _check(self, case: BladeCaseFile) -> None:
+        from rotorrandom.blade.forward_flight import _check_theory
+
+        flight = case.flight
+        if flight is not None:  # the blade's own refusal of impossible combinations
+            _check_theory(flight.theory, flight.input, flight.resolved_reverse_flow)
+
+
+class FatiguePoint(BladeSweepPoint):
+    """One point of a fatigue sweep (:func:`rotorrandom.studies.fatigue.fatigue_study`),
+    keys of ``[fatigue]``; the FLife ``method`` is the estimate reported."""
+
+    method: FatigueMethod = Field(default="dirlik", description="FLife spectral method")
+    advance_ratio: ADVANCE_RATIO.annotated(  # type: ignore[valid-type]
+        optional=True, description="[fatigue] advance_ratio; absent: the case's"
+    ) = None
+    sigma_f: FATIGUE_STRENGTH.annotated(  # type: ignore[valid-type]
+        optional=True, description="[fatigue] sigma_f (Basquin)"
+    ) = None
+    b: FATIGUE_STRENGTH_EXPONENT.annotated(  # type: ignore[valid-type]
+        optional=True, description="[fatigue] b: Basquin exponent (S-N slope k = -1/b)"
+    ) = None
+    exposure_hours: EXPOSURE_HOURS.annotated(  # type: ignore[valid-type]
+        optional=True, description="[fatigue] exposure_hours"
+    ) = None
+    reference_cycles: KNEE_CYCLES.annotated(  # type: ignore[valid-type]
+        optional=True, description="[fatigue] reference_cycles of the DEL"
+    ) = None
+    rainflow_realizations: int | None = Field(
+        default=None, description="[fatigue] rainflow_realizations (0: no rainflow check)"
+    )
+    seed: int = Field(default=2026, ge=0, description="seed of the rainflow records")
+
+    def overrides(self) -> dict[str, dict[str, Any]]:
+        """The point's values by case table (with ``[fatigue]``, ``methods = [method]``).
+
+        Returns
+        -------
+        dict
+        """
+        fatigue = {
+            "methods": [self.method],
+            "advance_ratio": self.advance_ratio,
+            "sigma_f": self.sigma_f,
+            "b": self.b,
+            "exposure_hours": self.exposure_hours,
+            "reference_cycles": self.reference_cycles,
+            "rainflow_realizations": self.rainflow_realizations,
+        }
+        return {**super().overrides(),
+                "fatigue": {k: v for k, v in fatigue.items() if v is not None}}
+
+    def _check(self, case: BladeCaseFile) -> None:
+        table = case.fatigue
+        given = [k for k in ("sigma_f", "b") if getattr(self, k) is not None]
+        if given and table is not None and (table.C is not None or table.k is not None):
+            raise RotorRandomError(
+                f"{given[0]} = {getattr(self, given[0])!r}: the case's [fatigue] gives the "
+                "S-N curve by C and k, which replace sigma_f and b; allowed is a case with "
+                "sigma_f and b"
+            )
+
+
+class RotationalPoint(CaseModel):
+    """One point of a rotational-sampling sweep: the disk-normal gust seen by a station
+    turning in frozen isotropic turbulence in axial flow
+    (:func:`rotorrandom.studies.spectrum.rotational_spectrum_study`)."""
+
+    spectrum: TurbulenceKind = Field(default="von-karman", description="turbulence model")
+    sigma: GUST_SIGMA.annotated() = 1.0  # type: ignore[valid-type]
+    scale_length: SCALE_LENGTH.annotated() = 30.0  # type: ignore[valid-type]
+    rotor_speed: ROTOR_SPEED.annotated() = 23.1  # type: ignore[valid-type]
+    radius: STATION.annotated(  # type: ignore[valid-type]
+        description="radius of the rotating station"
+    ) = 6.0
+    inflow: AIRSPEED.annotated(  # type: ignore[valid-type]
+        description="axial speed of the air down through the disk (hover: induced velocity)"
+    ) = 10.0
+    max_frequency: OMEGA_MAX_PER_REV.annotated(  # type: ignore[valid-type]
+        description="end of the PSD axis [per rev]"
+    ) = 5.0

@@ -53,7 +53,7 @@ except ImportError:  # pragma: no cover - Windows
 from rotorrandom.errors import CaseError, OutputError
 from rotorrandom.results import atomic_path, load_dataset, save_dataset
 from rotorrandom.sweep.grid import SweepDefinition, SweepPoint
-from rotorrandom.sweep.models import get_model
+from rotorrandom.sweep.models import get_model, headline
 
 __all__ = ["DamagedPoint", "SweepStore", "error_dataset"]
 
@@ -303,7 +303,8 @@ class SweepStore:
         The combined Dataset has one dimension per grid axis (in file order) plus
         each variable's own dimensions; points that failed or are missing are
         NaN, with ``status`` ("ok", "error", "missing") and ``error`` (message)
-        over the grid.
+        over the grid; ``attrs["headline"]`` names the variable the figure and the
+        table show (:func:`rotorrandom.sweep.models.headline`).
 
         Returns
         -------
@@ -354,6 +355,9 @@ class SweepStore:
             "points_failed": int((status == "error").sum()),
             "points_missing": int((status == "missing").sum()),
         }
+        shown = headline(sweep.model, merged, list(axes))
+        if shown is not None:
+            merged.attrs["headline"] = shown
         with writing(self.combined_path):
             save_dataset(merged, self.combined_path)
         return merged
