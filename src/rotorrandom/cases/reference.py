@@ -10,6 +10,7 @@ fails when the committed page is out of date. Regenerate it with::
 
 from __future__ import annotations
 
+import re
 import types
 import typing
 from typing import Any, Literal, Union, get_args, get_origin
@@ -230,9 +231,14 @@ def _sweep_models() -> str:
     lines = []
     for name, model in sorted(MODELS.items()):
         lines += [f"### Sweep model `{name}`: the keys of `[grid]` and `[fixed]`", ""]
-        doc = (model.parameters.__doc__ or "").strip().splitlines()
+        doc = " ".join((model.parameters.__doc__ or "").strip().split("\n\n")[0].split())
+        doc = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", doc).replace("``", "`")  # RST to Markdown
         if doc:
-            lines += [doc[0], ""]
+            lines += [doc, ""]
+        if model.headline:
+            shown = " (else ".join(f"`{h}`" for h in model.headline)
+            lines += [f"Drawn in `sweep.png` and tabulated: {shown}"
+                      + ")" * (len(model.headline) - 1) + ".", ""]
         lines += _table(field_rows(model.parameters))
     return "\n".join(lines)
 

@@ -55,39 +55,49 @@ def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout:
 
 
 def _headline(combined, grid: list[str], sweep_file: str, out: str) -> None:
-    """Print the table of the headline quantity and draw ``sweep.png`` into the store."""
+    """Print (and write as ``sweep.csv``) the table of the headline quantity, draw
+    ``sweep.png`` into the store, and write its ``summary.html`` (the store is not a
+    staged folder, so the command writes the page itself)."""
     from pathlib import Path
 
     import matplotlib.pyplot as plt
 
+    from rotorrandom.commands.output import Column, Table, emit_table
+    from rotorrandom.commands.summary import write_summary
     from rotorrandom.plotting.sweep import sweep_figure
     from rotorrandom.results import save_figure
 
+    store = Path(out)
     name = combined.attrs.get("headline")
-    if name is None or combined.attrs["points_ok"] == 0:
-        click.echo("no headline quantity to tabulate or draw")
-        return
-    values = combined[name]
-    unit = values.attrs.get("units", "1")
-    header = [_column(combined[a], a) for a in grid] + [f"{name} [{unit}]"]
-    rows = []
-    for point in values.stack(point=grid).transpose("point"):
-        rows.append([_cell(point[a].item()) for a in grid] + [_cell(point.item())])
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
-    click.echo("  ".join(h.rjust(w) for h, w in zip(header, widths, strict=True)))
-    for row in rows:
-        click.echo("  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)))
     title = f"sweep {Path(sweep_file).name}: model {combined.attrs['model']!r}"
-    figure = sweep_figure(combined, name, grid, title)
-    save_figure(figure, Path(out) / "sweep.png")
-    plt.close(figure)
-    click.echo(f"wrote {out}/sweep.png ({name} against the grid)")
+    tables = []
+    if name is not None and combined.attrs["points_ok"] > 0:
+        values = combined[name]
+        columns = [_column(combined[a], a) for a in grid]
+        columns.append(Column(values.attrs.get("long_name", name),
+                              values.attrs.get("units", "1"), ".6g"))
+        rows = [[point[a].item() for a in grid] + [point.item()]
+                for point in values.stack(point=grid).transpose("point")]
+        status = combined["status"].values.ravel()
+        notes = [f"{int((status != 'ok').sum())} points failed or are missing (nan): see "
+                 "the status and error variables of combined.nc"] if (status != "ok").any() \
+            else []
+        table = Table("sweep", f"{title}: {name} at every point", columns, rows, notes)
+        emit_table(table, store)
+        tables.append(table)
+        figure = sweep_figure(combined, name, grid, title)
+        save_figure(figure, store / "sweep.png")
+        plt.close(figure)
+        click.echo(f"wrote {store / 'sweep.png'} ({name} against the grid)")
+    else:
+        click.echo("no point succeeded: no table or figure")
+    write_summary(store, tables, title=title)
 
 
-def _column(coordinate, name: str) -> str:
-    unit = coordinate.attrs.get("units")
-    return f"{name} [{unit}]" if unit else f"{name} [-]"
+def _column(coordinate, name: str):
+    """The column of a grid axis: its unit from the combined Dataset (words: '-')."""
+    from rotorrandom.commands.output import Column
 
-
-def _cell(value) -> str:
-    return f"{value:.6g}" if isinstance(value, float) else str(value)
+    if coordinate.dtype.kind in "OSUb":
+        return Column(name, "-")
+    return Column(name, coordinate.attrs.get("units", "1"), ".6g")

@@ -117,7 +117,7 @@ def sweep_figure(results: xr.Dataset, variable: str, grid: Sequence[str], title:
         for combination in lines:
             where = dict(zip(line_axes, combination, strict=True))
             y = chosen.sel(where) if where else chosen
-            y = y.isel({a: 0 for a in single}).transpose(x_axis).values
+            y = y.isel(dict.fromkeys(single, 0)).transpose(x_axis).values
             label = ", ".join(_setting(results, a, v) for a, v in where.items()) or None
             ax.plot(positions, y, marker="o", label=label)
         if facet is not None:
