@@ -54,6 +54,18 @@ omega_max = 2.0
 omega_points = 9
 """
 
+# a hover bending sweep of two points (the sweep models of every study, issue 16)
+TINY_BENDING_SWEEP = """\
+[sweep]
+model = "bending"
+
+[grid]
+gust_sigma = [1.0, 2.0]
+
+[fixed]
+elements = 3
+"""
+
 # a 2 s manoeuvre of the articulated blade (appended to the packaged case's text)
 TINY_SCHEDULE = """
 [schedule]
@@ -81,12 +93,14 @@ RUNS: dict[str, list[str]] = {
     "fatigue": ["fatigue", "--out", "{out}", "--elements", "4", "--advance-ratio", "0.2",
                 "--realizations", "2"],
     "sweep": ["sweep", "{tmp}/sweep.toml", "--out", "{out}", "--workers", "0", "--no-progress"],
+    "sweep-bending": ["sweep", "{tmp}/sweep_bending.toml", "--out", "{out}", "--workers", "0",
+                      "--no-progress"],
     "manoeuvre": ["manoeuvre", "{tmp}/manoeuvre.toml", "--out", "{out}"],
 }
 # commands whose inputs are a case file (packaged by default, or given)
 # (analyze reads a case only with --case: the rig's record carries the rotor's values)
 WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "sweep", "manoeuvre",
-             "fatigue"}
+             "fatigue", "sweep-bending"}
 # commands that write two-sided spectra, run again with --psd-convention one-sided-hz
 ONE_SIDED = ["spectrum", "spectrum-rotating", "figure2", "bending", "bending-flight", "rig",
              "analyze", "manoeuvre", "sweep"]
@@ -97,6 +111,7 @@ def outputs(tmp_path_factory) -> dict[str, tuple[list[str], Path]]:
     """Run every command once under umask 022; name -> (arguments, output folder)."""
     tmp = tmp_path_factory.mktemp("outputs")
     (tmp / "sweep.toml").write_text(TINY_SWEEP)
+    (tmp / "sweep_bending.toml").write_text(TINY_BENDING_SWEEP)
     articulated = resolve_case("articulated").read_text()
     (tmp / "manoeuvre.toml").write_text(articulated + TINY_SCHEDULE)
     runner = CliRunner()
@@ -244,6 +259,8 @@ def test_one_sided_output_keeps_the_variance_and_the_quantity_unit(outputs, name
     _, one_out = outputs[f"{name}-one-sided"]
     compared = 0
     for path in sorted(two_out.rglob("*.nc")):
+        if path.parent.name == "points" and name == "sweep":
+            continue  # the sweep store's point files: two-sided whatever the run's convention
         with xr.open_dataset(path, engine="h5netcdf") as two, xr.open_dataset(
                 one_out / path.relative_to(two_out), engine="h5netcdf") as one:
             assert one.attrs["psd_convention"] == "one-sided-hz", path.name

@@ -227,9 +227,10 @@ def case_reference() -> str:
 
 
 def _sweep_models() -> str:
-    """The parameters of every registered sweep model (the keys of [grid] and [fixed])."""
+    """The parameters of every built-in sweep model (the keys of [grid] and [fixed])."""
     lines = []
-    for name, model in sorted(MODELS.items()):
+    built_in = {n: m for n, m in MODELS.items() if m.compute.__module__.startswith("rotorrandom.")}
+    for name, model in sorted(built_in.items()):  # not the plugins a process imported
         lines += [f"### Sweep model `{name}`: the keys of `[grid]` and `[fixed]`", ""]
         doc = " ".join((model.parameters.__doc__ or "").strip().split("\n\n")[0].split())
         doc = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", doc).replace("``", "`")  # RST to Markdown

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from rotorrandom.commands.output import psd_convention_option
+
 
 @click.command("sweep")
 @click.argument("sweep_file")
@@ -25,9 +27,10 @@ import click
               help="Import the modules named by the file's [sweep] imports. This RUNS "
                    "THEIR CODE: use it only for sweep files you trust.")
 @click.option("--progress/--no-progress", default=True, show_default=True)
+@psd_convention_option()
 def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout: float,
             workers: int, retries: int, retry_errors: bool, dashboard: bool,
-            allow_imports: bool, progress: bool) -> None:
+            allow_imports: bool, progress: bool, psd_convention: str) -> None:
     """Compute every point of SWEEP_FILE missing from the store --out, then combine them.
 
     SWEEP_FILE is a sweep TOML file or a packaged sweep: sweep-flapping,
@@ -36,8 +39,10 @@ def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout:
     refused unless --allow-imports is given: importing a module runs its code.
     A second sweep on a store in use is refused (not queued); damaged point
     files (truncated, empty) are named and computed again. --out is the store
-    itself (written point by point, not all at once): combined.nc, and sweep.png
-    with the model's headline quantity over the grid, whose table is printed.
+    itself (written point by point, not all at once): combined.nc (its spectra in
+    --psd-convention; the point files keep the two-sided one, so any run resumes
+    them), sweep.png with the model's headline quantity over the grid, whose table
+    is printed and written as sweep.csv, and summary.html.
     """
     from rotorrandom.commands._common import user_errors
     from rotorrandom.sweep import load_sweep, run_sweep
@@ -47,7 +52,7 @@ def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout:
         click.echo(f"sweep: {len(sweep.points)} points of model {sweep.model!r}")
         run = run_sweep(sweep, out, scheduler=scheduler, workers=workers, retries=retries,
                         retry_errors=retry_errors, progress=progress, dashboard=dashboard,
-                        scheduler_timeout=scheduler_timeout,
+                        scheduler_timeout=scheduler_timeout, psd_convention=psd_convention,
                         notify=lambda message: click.echo(message, err=True))
     click.echo(f"computed {run.computed}, reused {run.reused}, failed {run.failed}")
     click.echo(f"wrote {run.combined.attrs['points_ok']} points to {out}/combined.nc")

@@ -37,7 +37,8 @@ def _numeric(values: np.ndarray) -> bool:
 
 def sweep_x_axis(results: xr.Dataset, grid: Sequence[str]) -> str:
     """The grid axis drawn along x: the numeric axis with the most values (the first of
-    equals), else the first axis.
+    equals) if it has more than one, else the axis of words (or flags) with the most,
+    else the first axis.
 
     Parameters
     ----------
@@ -50,10 +51,14 @@ def sweep_x_axis(results: xr.Dataset, grid: Sequence[str]) -> str:
     -------
     str
     """
-    numeric = [a for a in grid if _numeric(results[a].values)]
+    def most(axes: list[str]) -> str:
+        return max(axes, key=lambda a: (results[a].size, -axes.index(a)))
+
+    numeric = [a for a in grid if _numeric(results[a].values) and results[a].size > 1]
     if numeric:
-        return max(numeric, key=lambda a: (results[a].size, -numeric.index(a)))
-    return grid[0]
+        return most(numeric)
+    several = [a for a in grid if results[a].size > 1]
+    return most(several) if several else grid[0]
 
 
 def _label(da: xr.DataArray, name: str) -> str:
@@ -119,7 +124,8 @@ def sweep_figure(results: xr.Dataset, variable: str, grid: Sequence[str], title:
             y = chosen.sel(where) if where else chosen
             y = y.isel(dict.fromkeys(single, 0)).transpose(x_axis).values
             label = ", ".join(_setting(results, a, v) for a, v in where.items()) or None
-            ax.plot(positions, y, marker="o", label=label)
+            ax.plot(positions, y, marker="o", label=label,  # words: no line between them
+                    linestyle="-" if numeric_x else "none")
         if facet is not None:
             ax.set_title(_setting(results, facet, panel), fontsize=10)
         if log:
@@ -128,6 +134,7 @@ def sweep_figure(results: xr.Dataset, variable: str, grid: Sequence[str], title:
             ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
         if not numeric_x:
             ax.set_xticks(positions, [str(v) for v in x_values])
+            ax.margins(x=0.25)
         ax.grid(True, which="both", alpha=0.3)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)

@@ -394,7 +394,8 @@ def rotational_point(params: RotationalPoint) -> xr.Dataset:
     xarray.Dataset
         The study's ``psd(omega)``, ``fixed_point_psd(omega)``, ``psd_ratio(omega)``
         (two-sided, per rev), ``ratio_at_harmonic(harmonic)`` (exact, at 0.5, 1, 2, 3,
-        4 P); ``psd_at_harmonic(harmonic)``: that ratio times the fixed-point PSD at
+        4 P); ``psd_at_harmonic(harmonic)`` (two-sided per rad/rev, in every
+        ``--psd-convention``: values at points): that ratio times the fixed-point PSD at
         the harmonic (the smooth fixed-point PSD interpolated linearly on the study's
         grid; NaN above ``max_frequency``); ``psd_1p`` and ``ratio_1p`` at 1P.
     """
@@ -410,11 +411,14 @@ def rotational_point(params: RotationalPoint) -> xr.Dataset:
     fixed = np.interp(harmonic, study.omega.values, study.fixed_point_psd.values)
     fixed[harmonic > params.max_frequency] = np.nan
     peaks = study.ratio_at_harmonic.values * fixed
-    attrs = {key: study.psd.attrs[key] for key in ("units", "sides", "frequency_unit")}
+    # values of the spectrum at points, not a spectrum over a frequency axis: kept in
+    # the package's two-sided convention (said in the name) by every --psd-convention
+    attrs = {"units": study.psd.attrs["units"], "psd_convention": "two-sided-rad"}
     out["psd_at_harmonic"] = ("harmonic", peaks, {
-        **attrs, "long_name": "rotating-station PSD at the harmonic"})
+        **attrs, "long_name": "rotating-station PSD at the harmonic, two-sided per rad/rev"})
     one = int(np.flatnonzero(harmonic == 1.0)[0])
-    out["psd_1p"] = ((), float(peaks[one]), {**attrs, "long_name": "PSD at 1P, rotating station"})
+    out["psd_1p"] = ((), float(peaks[one]), {
+        **attrs, "long_name": "PSD at 1P, rotating station, two-sided per rad/rev"})
     out["ratio_1p"] = ((), float(study.ratio_at_harmonic.values[one]), {
         "units": "1", "long_name": "rotating / fixed-point PSD at 1P"})
     return out

@@ -66,6 +66,7 @@ from threadpoolctl import threadpool_limits
 from tqdm.auto import tqdm
 
 from rotorrandom.errors import InputError, RotorRandomWarning
+from rotorrandom.options import PsdConvention
 from rotorrandom.quantities import check_integer
 from rotorrandom.sweep.grid import SweepDefinition
 from rotorrandom.sweep.models import get_model, import_plugins
@@ -296,6 +297,7 @@ def run_sweep(
     dashboard: bool = False,
     scheduler_timeout: float = 10.0,
     notify: Callable[[str], None] | None = None,
+    psd_convention: PsdConvention = "two-sided-rad",
 ) -> SweepRun:
     """Compute the points of ``sweep`` missing from the store ``out``, then combine.
 
@@ -329,6 +331,8 @@ def run_sweep(
     notify : callable, optional
         Called with each message about the store (a damaged point file); default
         a :class:`DamagedPointWarning`.
+    psd_convention : {"two-sided-rad", "one-sided-hz"}
+        Convention of the spectra in ``combined.nc`` (:meth:`SweepStore.combine`).
 
     Returns
     -------
@@ -380,7 +384,7 @@ def run_sweep(
                 if dashboard and notify is not None:
                     notify(f"dask dashboard: {client.dashboard_link}")
             _run_on_dask(client, sweep, todo, retries, record)
-        combined = store.combine(sweep)
+        combined = store.combine(sweep, psd_convention)
     return SweepRun(combined, len(todo), len(sweep.points) - len(todo), failed, tuple(damaged))
 
 

@@ -51,7 +51,9 @@ except ImportError:  # pragma: no cover - Windows
     fcntl = None
 
 from rotorrandom.errors import CaseError, OutputError
+from rotorrandom.options import PsdConvention
 from rotorrandom.results import atomic_path, load_dataset, save_dataset
+from rotorrandom.spectra.conventions import apply_psd_convention
 from rotorrandom.sweep.grid import SweepDefinition, SweepPoint
 from rotorrandom.sweep.models import get_model, headline
 
@@ -283,6 +285,7 @@ class SweepStore:
         ds = result.copy()
         ds.attrs = {
             "status": "ok",
+            "psd_convention": "two-sided-rad",  # the package's own, whatever the run's
             **ds.attrs,
             "key": point.key,
             "parameters": json.dumps(point.parameters, sort_keys=True),
@@ -297,14 +300,26 @@ class SweepStore:
         """Read one stored point."""
         return load_dataset(self.path(key))
 
-    def combine(self, sweep: SweepDefinition) -> xr.Dataset:
+    def combine(
+        self, sweep: SweepDefinition, psd_convention: PsdConvention = "two-sided-rad"
+    ) -> xr.Dataset:
         """Assemble every point of ``sweep`` on its grid and write ``combined.nc`` atomically.
 
         The combined Dataset has one dimension per grid axis (in file order) plus
         each variable's own dimensions; points that failed or are missing are
         NaN, with ``status`` ("ok", "error", "missing") and ``error`` (message)
         over the grid; ``attrs["headline"]`` names the variable the figure and the
-        table show (:func:`rotorrandom.sweep.models.headline`).
+        table show (:func:`rotorrandom.sweep.models.headline`). Spectra are in
+        ``psd_convention`` (:func:`rotorrandom.spectra.conventions.apply_psd_convention`;
+        azimuth-time spectra per cycle/rev); the point files keep the package's own
+        two-sided convention, whatever the run's, so that any run can resume them.
+
+        Parameters
+        ----------
+        sweep : SweepDefinition
+            The sweep whose points are combined.
+        psd_convention : {"two-sided-rad", "one-sided-hz"}
+            Convention of the spectra in ``combined.nc``.
 
         Returns
         -------
@@ -344,6 +359,8 @@ class SweepStore:
             extra = getattr(fields.get(a), "json_schema_extra", None) or {}
             if "unit" in extra:
                 merged[a].attrs["units"] = extra["unit"]
+            elif merged[a].dtype.kind in "iuf":  # a count or a plain number (a seed)
+                merged[a].attrs["units"] = "1"
         merged["status"] = (tuple(axes), status.astype(str))
         merged["error"] = (tuple(axes), errors.astype(str))
         merged.attrs = {
@@ -358,6 +375,7 @@ class SweepStore:
         shown = headline(sweep.model, merged, list(axes))
         if shown is not None:
             merged.attrs["headline"] = shown
+        merged = apply_psd_convention(merged, psd_convention)
         with writing(self.combined_path):
             save_dataset(merged, self.combined_path)
         return merged
