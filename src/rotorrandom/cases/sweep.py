@@ -39,7 +39,7 @@ model (:class:`RotationalPoint`) takes a gust field and a rotating station.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 from pydantic import Field, field_validator, model_validator
 
@@ -193,6 +193,16 @@ class BladeSweepPoint(CaseModel):
         description="multiple of [blade] air_density: scales the Lock number (linear in rho)",
     ) = None
 
+    #: field -> (case table, key) that the field's value is put into
+    TABLE_KEYS: ClassVar[dict[str, tuple[str, str]]] = {
+        "elements": ("bending", "elements"),
+        "gust_spectrum": ("gust", "spectrum"),
+        "gust_sigma": ("gust", "sigma"),
+        "scale_length": ("gust", "scale_length"),
+        "airspeed": ("gust", "airspeed"),
+        "bandwidth_per_rev": ("gust", "bandwidth_per_rev"),
+    }
+
     def overrides(self) -> dict[str, dict[str, Any]]:
         """The point's values by case table (``{"gust": {"sigma": 2.0}, ...}``), absent left out.
 
@@ -200,21 +210,12 @@ class BladeSweepPoint(CaseModel):
         -------
         dict
         """
-        tables: dict[str, dict[str, Any]] = {
-            "bending": {"elements": self.elements},
-            "gust": {
-                "spectrum": self.gust_spectrum,
-                "sigma": self.gust_sigma,
-                "scale_length": self.scale_length,
-                "airspeed": self.airspeed,
-                "bandwidth_per_rev": self.bandwidth_per_rev,
-            },
-        }
-        return {
-            table: given
-            for table, values in tables.items()
-            if (given := {k: v for k, v in values.items() if v is not None})
-        }
+        tables: dict[str, dict[str, Any]] = {}
+        for name, (table, key) in self.TABLE_KEYS.items():
+            value = getattr(self, name)
+            if value is not None:
+                tables.setdefault(table, {})[key] = value
+        return tables
 
     def blade_case(self) -> BladeCaseFile:
         """The blade case with the point's values in its tables, validated.
@@ -258,17 +259,8 @@ class BendingPoint(BladeSweepPoint):
         default=None, description="[bending] method; absent: the case's"
     )
 
-    def overrides(self) -> dict[str, dict[str, Any]]:
-        """The point's values by case table (with ``[bending] method``).
-
-        Returns
-        -------
-        dict
-        """
-        tables = super().overrides()
-        if self.method is not None:
-            tables["bending"] = {**tables.get("bending", {}), "method": self.method}
-        return tables
+    TABLE_KEYS: ClassVar[dict[str, tuple[str, str]]] = {
+        **BladeSweepPoint.TABLE_KEYS, "method": ("bending", "method")}
 
 
 class ForwardFlightPoint(BladeSweepPoint):
@@ -285,22 +277,11 @@ class ForwardFlightPoint(BladeSweepPoint):
         optional=True, description="[flight] azimuth_steps"
     ) = None
 
-    def overrides(self) -> dict[str, dict[str, Any]]:
-        """The point's values by case table (with ``[flight]``).
-
-        Returns
-        -------
-        dict
-        """
-        flight = {
-            "advance_ratio": self.advance_ratio,
-            "theory": self.theory,
-            "reverse_flow": self.reverse_flow,
-            "input": self.input,
-            "azimuth_steps": self.azimuth_steps,
-        }
-        return {**super().overrides(),
-                "flight": {k: v for k, v in flight.items() if v is not None}}
+    TABLE_KEYS: ClassVar[dict[str, tuple[str, str]]] = {
+        **BladeSweepPoint.TABLE_KEYS,
+        **{key: ("flight", key)
+           for key in ("advance_ratio", "theory", "reverse_flow", "input", "azimuth_steps")},
+    }
 
     def _check(self, case: BladeCaseFile) -> None:
         from rotorrandom.blade.forward_flight import _check_theory
@@ -335,24 +316,22 @@ class FatiguePoint(BladeSweepPoint):
     )
     seed: int = Field(default=2026, ge=0, description="seed of the rainflow records")
 
+    TABLE_KEYS: ClassVar[dict[str, tuple[str, str]]] = {
+        **BladeSweepPoint.TABLE_KEYS,
+        **{key: ("fatigue", key) for key in ("advance_ratio", "sigma_f", "b", "exposure_hours",
+                                             "reference_cycles", "rainflow_realizations")},
+    }
+
     def overrides(self) -> dict[str, dict[str, Any]]:
-        """The point's values by case table (with ``[fatigue]``, ``methods = [method]``).
+        """The point's values by case table, with ``[fatigue] methods = [method]``.
 
         Returns
         -------
         dict
         """
-        fatigue = {
-            "methods": [self.method],
-            "advance_ratio": self.advance_ratio,
-            "sigma_f": self.sigma_f,
-            "b": self.b,
-            "exposure_hours": self.exposure_hours,
-            "reference_cycles": self.reference_cycles,
-            "rainflow_realizations": self.rainflow_realizations,
-        }
-        return {**super().overrides(),
-                "fatigue": {k: v for k, v in fatigue.items() if v is not None}}
+        tables = super().overrides()
+        tables.setdefault("fatigue", {})["methods"] = [self.method]
+        return tables
 
     def _check(self, case: BladeCaseFile) -> None:
         table = case.fatigue
