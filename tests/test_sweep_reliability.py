@@ -109,11 +109,15 @@ def cli(*args):
     return result.exit_code, result.output
 
 
+#: what the command writes beside the store after combining (not the store's content)
+REPORT_FILES = {"sweep.png", "sweep.csv", "summary.html"}
+
+
 def snapshot(root: Path) -> dict:
     """Every file of a store: NetCDF as its Dataset less provenance attrs, others as bytes."""
     files = {}
     for path in sorted(root.rglob("*")):
-        if path.is_dir():
+        if path.is_dir() or path.name in REPORT_FILES:
             continue
         name = str(path.relative_to(root))
         if path.suffix == ".nc":
