@@ -111,6 +111,20 @@ def test_fatigue_point_is_the_fatigue_study_at_the_critical_joint(tmp_path):
     assert point.critical_life.attrs["units"] == "h"
 
 
+def test_headlines_scale_as_the_linear_response_and_basquin_say():
+    """An independent law: the response is linear in the gust, so RMS ~ sigma and, with
+    Basquin's N S^k = C and a mean-stress factor that does not depend on the gust,
+    damage ~ sigma^k (k = -1/b) for any spectral method (FLife is called in RMS
+    units, scale-free); rounding only (1e-10)."""
+    one, two = (MODELS["bending"].compute(BendingPoint(elements=4, gust_sigma=s))
+                for s in (1.0, 2.0))
+    assert two.max_rms_stress.item() == pytest.approx(2 * one.max_rms_stress.item(), rel=1e-12)
+    d1, d2 = (MODELS["fatigue"].compute(FatiguePoint(elements=4, advance_ratio=0.0, b=-0.125,
+                                                     gust_sigma=s)).critical_damage_rate.item()
+              for s in (1.0, 2.0))
+    assert d2 / d1 == pytest.approx(2.0**8, rel=1e-10)
+
+
 def test_rotational_point_is_the_rotational_study_and_its_1p_peak():
     params = RotationalPoint(radius=5.0, inflow=8.0, scale_length=50.0, rotor_speed=30.0,
                              max_frequency=5.0)
