@@ -240,3 +240,20 @@ def test_figure_facets_when_there_are_too_many_lines():
     assert {ax.get_title() for ax in axes} in ({"a = 0 m", "a = 0.1 m", "a = 0.2 m"},
                                                {"c = x", "c = y", "c = z"})
     matplotlib.pyplot.close(fig)
+
+
+def test_a_changed_case_file_makes_new_points(tmp_path):
+    case = _case_file(tmp_path, {})
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(f'[sweep]\nmodel = "bending"\n[grid]\ngust_sigma = [1.0, 2.0]\n'
+                          f'[fixed]\nelements = 3\ncase = "{case}"\n')
+    first = load_sweep(sweep_file)
+    run_sweep(first, tmp_path / "store", workers=0)
+    case.write_text(case.read_text().replace("rotor_speed = 23.1", "rotor_speed = 20.0"))
+    second = load_sweep(sweep_file)
+    assert {p.key for p in first.points}.isdisjoint(p.key for p in second.points)
+    run = run_sweep(second, tmp_path / "store2", workers=0)
+    assert run.computed == 2
+    # a point made with the old file, validated again (as on a worker), is refused
+    with pytest.raises(ValueError, match="the file has changed since the point was made"):
+        BendingPoint.model_validate(first.points[0].parameters)

@@ -39,6 +39,7 @@ model (:class:`RotationalPoint`) takes a gust field and a rotating station.
 
 from __future__ import annotations
 
+import hashlib
 from typing import Any, ClassVar
 
 from pydantic import Field, field_validator, model_validator
@@ -193,6 +194,13 @@ class BladeSweepPoint(CaseModel):
         description="multiple of [blade] air_density: scales the Lock number (linear in rho)",
     ) = None
 
+    case_sha256: str | None = Field(
+        default=None,
+        description="filled in: the SHA-256 of the case file, so that a changed case file "
+        "makes new points (a store is not resumed with results of the old one); if given, "
+        "it must be the file's",
+    )
+
     #: field -> (case table, key) that the field's value is put into
     TABLE_KEYS: ClassVar[dict[str, tuple[str, str]]] = {
         "elements": ("bending", "elements"),
@@ -243,13 +251,40 @@ class BladeSweepPoint(CaseModel):
     def _check(self, case: BladeCaseFile) -> None:
         """Checks of the combination beyond the case schema (raise RotorRandomError)."""
 
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_digest(cls, data: Any) -> Any:
+        if isinstance(data, dict) and data.get("case_sha256") is None:
+            digest = _case_digest(data.get("case", "articulated"))
+            if digest is not None:
+                data = {**data, "case_sha256": digest}
+        return data
+
     @model_validator(mode="after")
     def _case_runs(self) -> BladeSweepPoint:
+        digest = _case_digest(self.case)
+        if self.case_sha256 is not None and digest is not None and digest != self.case_sha256:
+            raise ValueError(
+                f"case = {self.case!r}: the file has changed since the point was made "
+                f"(case_sha256 {self.case_sha256[:12]}... is not the file's {digest[:12]}...); "
+                "allowed is the case file the sweep was defined with: run the sweep again"
+            )
         try:
             self.blade_case()
         except RotorRandomError as exc:
             raise ValueError(str(exc)) from None
         return self
+
+
+def _case_digest(case: Any) -> str | None:
+    """SHA-256 of the case file's bytes (None: not a readable file; the case check says why)."""
+    if not isinstance(case, str):
+        return None
+    path = resolve_case(case)
+    try:
+        return hashlib.sha256(path.read_bytes()).hexdigest()
+    except OSError:
+        return None
 
 
 class BendingPoint(BladeSweepPoint):
