@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 __all__ = ["MAX_LINES", "MAX_PANELS", "sweep_figure", "sweep_x_axis"]
 
@@ -135,6 +136,8 @@ def sweep_figure(results: xr.Dataset, variable: str, grid: Sequence[str], title:
         if not numeric_x:
             ax.set_xticks(positions, [str(v) for v in x_values])
             ax.margins(x=0.25)
+        elif x_values.dtype.kind in "iu":  # a count (elements): whole-number ticks
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.grid(True, which="both", alpha=0.3)
     for ax in axes.flat[len(panels):]:
         ax.set_visible(False)

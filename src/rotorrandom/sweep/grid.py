@@ -186,7 +186,9 @@ def load_sweep(path: str | os.PathLike[str], *, allow_imports: bool = False) -> 
     Parameters
     ----------
     path : path-like or str
-        The sweep file, or a packaged case name (``"sweep-flapping"``,
+        The sweep file, or a packaged sweep name (``"sweep-flapping"``,
+        ``"sweep-bending"``, ``"sweep-forward-flight"``, ``"sweep-fatigue"``,
+        ``"sweep-rotational"``;
         :func:`rotorrandom.cases.base.resolve_case`).
     allow_imports : bool
         Import the modules the file's ``[sweep] imports`` names (runs their
