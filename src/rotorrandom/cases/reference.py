@@ -10,6 +10,7 @@ fails when the committed page is out of date. Regenerate it with::
 
 from __future__ import annotations
 
+import re
 import types
 import typing
 from typing import Any, Literal, Union, get_args, get_origin
@@ -225,13 +226,19 @@ def case_reference() -> str:
 
 
 def _sweep_models() -> str:
-    """The parameters of every registered sweep model (the keys of [grid] and [fixed])."""
+    """The parameters of every built-in sweep model (the keys of [grid] and [fixed])."""
     lines = []
-    for name, model in sorted(MODELS.items()):
+    built_in = {n: m for n, m in MODELS.items() if m.compute.__module__.startswith("rotorrandom.")}
+    for name, model in sorted(built_in.items()):  # not the plugins a process imported
         lines += [f"### Sweep model `{name}`: the keys of `[grid]` and `[fixed]`", ""]
-        doc = (model.parameters.__doc__ or "").strip().splitlines()
+        doc = " ".join((model.parameters.__doc__ or "").strip().split("\n\n")[0].split())
+        doc = re.sub(r":\w+:`~?([^`]+)`", r"`\1`", doc).replace("``", "`")  # RST to Markdown
         if doc:
-            lines += [doc[0], ""]
+            lines += [doc, ""]
+        if model.headline:
+            shown = " (else ".join(f"`{h}`" for h in model.headline)
+            lines += [f"Drawn in `sweep.png` and tabulated: {shown}"
+                      + ")" * (len(model.headline) - 1) + ".", ""]
         lines += _table(field_rows(model.parameters))
     return "\n".join(lines)
 
