@@ -196,7 +196,7 @@ def test_rotating_station_table_holds_its_file_in_each_convention(runs):
     np.testing.assert_allclose(harmonics, [0.5, 1, 2, 3, 4], rtol=1e-12)
     with xr.open_dataset(runs["spectrum-rotating", "one-sided-hz"][0] / "spectrum.nc",
                          engine="h5netcdf") as ds:
-        np.testing.assert_allclose(ds["psd_at_harmonic"].values, g, rtol=1e-12)
+        np.testing.assert_allclose(ds["psd_at_harmonics"].values, g, rtol=1e-12)
         # the harmonics are a frequency coordinate: in Hz in the one-sided file
         np.testing.assert_allclose(ds["frequency_harmonic"].values,
                                    np.array(harmonics) * omega / (2 * np.pi), rtol=1e-12)

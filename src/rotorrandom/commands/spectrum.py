@@ -210,9 +210,9 @@ def _rotating(
     per_rev = 2 * np.pi / rotor_speed if psd_convention == "one-sided-hz" else 1.0
     psd_unit = spectrum_label("m/s", ds["psd"].attrs["frequency_unit"])
     sides = ds["psd"].attrs["sides"]
-    h = ds["psd_at_harmonic"].coords[ds["psd_at_harmonic"].dims[0]].values * per_rev
-    rows = list(zip(h, h * rotor_speed / (2 * np.pi), ds["psd_at_harmonic"].values,
-                    ds["fixed_point_psd_at_harmonic"].values, ds["ratio_at_harmonic"].values,
+    h = ds["psd_at_harmonics"].coords[ds["psd_at_harmonics"].dims[0]].values * per_rev
+    rows = list(zip(h, h * rotor_speed / (2 * np.pi), ds["psd_at_harmonics"].values,
+                    ds["fixed_point_psd_at_harmonics"].values, ds["ratio_at_harmonic"].values,
                     strict=True))
     emit_table(Table(
         "rotational_sampling",

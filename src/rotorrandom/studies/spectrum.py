@@ -168,9 +168,10 @@ def rotational_spectrum_study(
     xarray.Dataset
         ``psd(omega)`` (rotating station) and ``fixed_point_psd(omega)``, two-sided
         per rev in azimuth frequency (``S_psi(nu) = Omega S(Omega nu)``),
-        ``psd_ratio(omega)``; at the harmonics 0.5, 1, 2, 3, 4 P (a frequency
-        coordinate ``omega_harmonic``) the two PSDs (``psd_at_harmonic``,
-        ``fixed_point_psd_at_harmonic``) and their ratio ``ratio_at_harmonic``;
+        ``psd_ratio(omega)``; ``ratio_at_harmonic(harmonic)`` at 0.5, 1, 2, 3, 4 P
+        and the two PSDs there, exact, over the same values as a frequency
+        coordinate (``psd_at_harmonics(omega_harmonic)``,
+        ``fixed_point_psd_at_harmonics``, converted with the spectra);
         attrs ``variance`` (``sigma^2``),
         ``variance_to_max_frequency`` of both, ``lag_range``, ``lag_step``,
         ``truncation_error``, ``resolution_error``, the inputs.
@@ -206,19 +207,22 @@ def rotational_spectrum_study(
             "fixed_point_psd": ("omega", fixed, {**attrs, "long_name": f"{name}, fixed point"}),
             "psd_ratio": ("omega", rotating / np.maximum(fixed, np.finfo(float).tiny),
                           {"units": "1", "long_name": "rotating / fixed-point PSD"}),
-            "psd_at_harmonic": ("omega_harmonic", at_rotating, {
-                **attrs, "long_name": f"{name}, rotating station at r = {radius:g} m, at nP"}),
-            "fixed_point_psd_at_harmonic": ("omega_harmonic", at_fixed, {
-                **attrs, "long_name": f"{name}, fixed point, at nP"}),
-            "ratio_at_harmonic": ("omega_harmonic", at_rotating / at_fixed, {
+            "ratio_at_harmonic": ("harmonic", at_rotating / at_fixed, {
                 "units": "1", "long_name": "rotating / fixed-point PSD at the harmonic"}),
+            # the PSDs at the harmonics over a frequency coordinate of their own, so that
+            # a PSD convention converts them with the spectra (to per Hz, at Hz)
+            "psd_at_harmonics": ("omega_harmonic", at_rotating, {
+                **attrs, "long_name": f"{name}, rotating station at r = {radius:g} m, at nP"}),
+            "fixed_point_psd_at_harmonics": ("omega_harmonic", at_fixed, {
+                **attrs, "long_name": f"{name}, fixed point, at nP"}),
         },
         coords={
             "omega": ("omega", nu, units.frequency_attrs("per rev")),
-            # a frequency coordinate: converted with the spectra (to Hz, one-sided per Hz)
+            "harmonic": ("harmonic", harmonics, {"units": units.frequency("per rev"),
+                                                 "long_name": "harmonic n of nP [per rev]"}),
             "omega_harmonic": ("omega_harmonic", harmonics, {
                 **units.frequency_attrs("per rev"),
-                "long_name": "the harmonics 0.5, 1, 2, 3, 4 P [per rev]"}),
+                "long_name": "the harmonics 0.5, 1, 2, 3, 4 P as a frequency [per rev]"}),
         },
     )
     ds.attrs = {
