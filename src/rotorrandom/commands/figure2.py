@@ -47,18 +47,17 @@ def _figure2_tables(ds, out: Path) -> None:
     methods = [str(m) for m in ds["method"].values]
     keys = [(float(ds["damping_amplitude"].sel(panel=p)),
              float(ds["input_bandwidth"].sel(panel=p))) for p in ds["panel"].values]
-    panels = ", ".join(f"{p} (a = {a:g}, b = {b:g})"
-                       for p, (a, b) in zip(ds["panel"].values, keys, strict=True))
-    head = [Column("a1 = a2", "1", "g"), Column("input bandwidth b", "per rev", "g")]
+    head = [Column("Fig. 2 panel", "-", "s"), Column("a1 = a2", "1", "g"),
+            Column("input bandwidth b", "per rev", "g")]
     simulated = "simulation" in methods
     emit_table(Table(
         "figure2_variance",
         "Report Figure 2: time-averaged flapping variance (two-sided integral over omega, "
-        f"the same in either PSD convention), panels {panels}",
+        "the same in either PSD convention)",
         [*head, *(Column(f"variance {m}", "rad^2", ".5f") for m in methods),
          *((Column("simulation standard error", "rad^2", ".2g"),) if simulated else ()),
          Column("report method S < 0 points", "1", "g")],
-        [(a, b, *(_at(ds["variance"].sel(panel=p), m) for m in methods),
+        [(p, a, b, *(_at(ds["variance"].sel(panel=p), m) for m in methods),
           *((_at(ds["variance_standard_error"].sel(panel=p), "simulation"),) if simulated
             else ()),
           int(ds["negative_values"].sel(panel=p)))
@@ -71,7 +70,7 @@ def _figure2_tables(ds, out: Path) -> None:
         "Report Figure 2: error of each method's variance against the exact one (harmonic "
         "transfer functions)",
         [*head, *(Column(f"error {m}", "%", "+.2f") for m in others)],
-        [(a, b, *(100 * _at(ds["variance_error"].sel(panel=p), m) for m in others))
+        [(p, a, b, *(100 * _at(ds["variance_error"].sel(panel=p), m) for m in others))
          for p, (a, b) in zip(ds["panel"].values, keys, strict=True)],
     ), out)
 
