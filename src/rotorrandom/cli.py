@@ -65,6 +65,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "rotorrandom.commands.manoeuvre",
         "Random flapping through a run-down or transition (exact).",
     ),
+    "simulate": (
+        "rotorrandom.commands.simulate",
+        "Time series of a blade case in the gust (NetCDF, CSV, OpenFAST .out).",
+    ),
     "check": ("rotorrandom.commands.check", "Validate a case file; print what it would run."),
 }
 

@@ -189,3 +189,7 @@ Sampling = Literal["fixed-point", "rotational"]
 #: turbulence/box.py): x forward, y starboard, z up the shaft (drives flapping).
 VelocityComponent = Literal["x", "y", "z"]
 __all__ += ["Sampling", "TurbulenceKind", "VelocityComponent"]
+# issue 16: the model whose time series ``rotorrandom simulate`` writes (studies/time_series.py)
+TimeSeriesModel = Literal["bending", "flapping"]
+"""The elastic blade (rigid elements), or the rigid flapping blade of eq. 3.1.1."""
+__all__ += ["TimeSeriesModel"]

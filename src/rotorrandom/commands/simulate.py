@@ -1,0 +1,106 @@
+"""``rotorrandom simulate``: time series of a blade case in the gust (issue 16, item 4).
+
+Writes, into ``--out``: ``time_series.nc`` (every record, over ``realization`` and
+``time``, CF units on every variable and coordinate), ``time_series.csv`` (one
+header line ``name [unit]``, time column first) and ``time_series.out`` (an
+OpenFAST-style table: tab-separated, time column first, exactly two header lines,
+the names and the units in parentheses); the two text files hold realisation 0
+only. And ``time_series.png``, the main channels of realisation 0.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from rotorrandom.commands._common import blade_case_argument, elements_option, out_option
+from rotorrandom.options import TimeSeriesModel, choices
+
+__all__ = ["command"]
+
+
+@click.command("simulate")
+@blade_case_argument()
+@out_option("Folder for the NetCDF, CSV, OpenFAST-style .out and PNG files.")
+@click.option("--model", type=click.Choice(choices(TimeSeriesModel)), default="bending",
+              show_default=True,
+              help="The elastic blade (rigid elements), or the rigid flapping blade of eq. "
+              "3.1.1 with the blade's Lock number (hinged blades).")
+@click.option("--revolutions", type=int, default=200, show_default=True,
+              help="Record length [revolutions].")
+@click.option("--realizations", type=int, default=1, show_default=True,
+              help="Independent records (all in the NetCDF; the CSV and .out hold record 0).")
+@click.option("--seed", type=int, default=1967, show_default=True, help="Seed of the records.")
+@click.option("--steps-per-rev", type=int, default=None,
+              help="Samples per revolution [default: the smallest power of two >= 32 whose "
+              "Nyquist frequency lies above every blade mode that matters]; one that would "
+              "alias is refused.")
+@elements_option("Rigid elements [default: the case's [bending] or [blade] value].")
+@click.option("--advance-ratio", type=float, default=None,
+              help="Forward flight at this advance ratio mu [default: the case's [flight], "
+              "else hover].")
+def command(case: str, out: Path, model: str, revolutions: int, realizations: int, seed: int,
+            steps_per_rev: int | None, elements: int | None,
+            advance_ratio: float | None) -> None:
+    """Time series of root moment, stresses, tip deflection and gust of the blade in CASE.
+
+    CASE is a blade case (a TOML file with [blade], or the packaged "articulated" or
+    "hingeless"); with a [flight] table or --advance-ratio the blade is in forward
+    flight. Time [s] from the rotor speed, with the azimuth [rad]. The records are
+    exact at the samples (exact discretisation, stationary start). Read the CSV
+    with pandas.read_csv, the .out with pandas.read_csv(sep="\\t", skiprows=[1]) or
+    an OpenFAST post-processor.
+    """
+    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.plotting.time_series import time_series_figure
+    from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.studies.time_series import time_series_study, write_csv, write_openfast
+
+    with user_errors():
+        ds = time_series_study(case, model=model, advance_ratio=advance_ratio,
+                               revolutions=revolutions, realizations=realizations, seed=seed,
+                               steps_per_rev=steps_per_rev, elements=elements)
+    a = ds.attrs
+    regime = "hover" if a["regime"] == "hover" else f"forward flight mu = {a['advance_ratio']:g}"
+    what = (f"rigid flapping blade (eq. 3.1.1, Lock number {a['lock_number']:.4g})"
+            if a["model"] == "flapping" else f"{a['elements']} elements")
+    click.echo(
+        f"{a['blade']}: {what}, {regime}; gust {a['gust_spectrum']} sigma = "
+        f"{a['gust_sigma']:g} m/s; {a['realizations']} record(s) of {a['revolutions']} "
+        f"revolutions = {float(ds['time'][-1]) + a['time_step']:.4g} s, {a['steps_per_rev']} "
+        f"samples per rev (time step {a['time_step']:.4g} s)"
+    )
+    _rms_table(ds)
+    click.echo("the NetCDF holds every record; the CSV and .out hold record 0")
+    out.mkdir(parents=True, exist_ok=True)
+    save_dataset(ds, out / "time_series.nc")
+    write_csv(ds, out / "time_series.csv")
+    write_openfast(ds, out / "time_series.out")
+    save_figure(time_series_figure(ds, case), out / "time_series.png")
+    echo_written(out)
+
+
+def _rms_table(ds) -> None:
+    """Simulated RMS of each channel against the exact RMS, with units."""
+    from rotorrandom.studies.time_series import channel_columns
+
+    click.echo(f"{'channel':>24} {'unit':>7} {'RMS simulated':>14} {'std. error':>11} "
+               f"{'RMS exact':>12} {'difference':>11}")
+    for name, unit, _ in channel_columns(ds)[2:]:
+        var, where = _split(ds, name)
+        sim = float(ds[f"{var}_rms"].isel(where).values)
+        se = float(ds[f"{var}_rms_standard_error"].isel(where).values)
+        exact = float(ds[f"{var}_exact_rms"].isel(where).values)
+        diff = f"{(sim - exact) / se:+.2f} se" if se > 0 else ""
+        click.echo(f"{name:>24} {unit:>7} {sim:14.5g} {se:11.3g} {exact:12.5g} {diff:>11}")
+
+
+def _split(ds, column: str) -> tuple[str, dict]:
+    """The variable and station index of a text-file column name (``stress_r1.676m``)."""
+    if column in ds:
+        return column, {}
+    var, _, radius = column.rpartition("_r")
+    dim = ds[var].dims[-1]
+    index = [f"{r:.4g}" for r in ds[dim].values].index(radius.removesuffix("m"))
+    return var, {dim: index}

@@ -1,0 +1,601 @@
+"""The time-series study: what ``rotorrandom simulate`` computes (issue 16, item 4).
+
+Sample records of a blade case in the gust, with physical names and units, for a
+loads engineer's own post-processing (pandas, scipy.signal, OpenFAST tools):
+
+- ``model="bending"``, hover: the rigid-element blade of eq. 4.1.1 in series with
+  the gust's shaping filter(s) (:func:`rotorrandom.response.rms.augmented_system`,
+  the system whose Lyapunov equation gives the exact RMS of ``rotorrandom
+  bending``), a constant system;
+- ``model="bending"``, forward flight (a ``[flight]`` table or ``advance_ratio``):
+  the blade of :func:`rotorrandom.blade.forward_flight_system` (strip theory, the
+  ``[flight]`` keys as ``rotorrandom bending`` takes them) in series with the gust
+  filter in azimuth time, a periodic system;
+- ``model="flapping"``: the rigid flapping blade of eq. 3.1.1 with the Lock number
+  of the case's blade (:func:`rotorrandom.response.approximations.lock_number`,
+  as ``rotorrandom manoeuvre`` takes it) driven by the angle of attack
+  ``alpha = w / (0.7 Omega R)`` of eq. 3.1.2 from the case's gust. The package has
+  no case kind of its own for a flapping rotor: the blade case supplies the
+  rotor (Lock number, rotor speed, radius) and the gust.
+
+Each is stepped by the exact discretisation of :func:`rotorrandom.simulation.simulate`
+(stationary start, no transient; it refuses a ``steps_per_rev`` whose sampled
+azimuths misrepresent a periodic system's time-averaged variance). The outputs
+are rows of the system's output matrix, so every channel is exact at the samples.
+
+Aliasing of the spectra. The samples are exact, but a record's spectrum holds,
+folded below the Nyquist frequency ``steps_per_rev / 2`` per rev, whatever the
+process has above it. The blade's lightly damped elastic modes above the Nyquist
+frequency would fold into the band as false peaks; :func:`needed_steps` refuses a
+``steps_per_rev`` for which a hover mode carrying more than :data:`ALIAS_SHARE` of
+the mean square of a channel (its share alone, coupled real modes,
+:func:`rotorrandom.bending_response` ``method="real-modes"``) lies above it, and the
+default is the smallest power of two that passes.
+
+Exact RMS: the time average of the exact periodic (constant: Lyapunov) variance of
+the discretised system at the sampled azimuths (:func:`~rotorrandom.simulation.simulate`'s
+``exact_variance_by_azimuth``); its standard error for the simulated RMS follows
+from the record length and the time-averaged PSD: ``var(s^2) = (4 pi / T)
+integral S(omega)^2 d omega`` over all omega for one record of length T of a
+Gaussian process (Bendat & Piersol, *Random Data*, 4th ed. 2010, Section 8.2;
+for a cyclostationary record an approximation), divided by the realisations.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from rotorrandom.errors import InputError
+from rotorrandom.options import TimeSeriesModel, check_option
+from rotorrandom.periodic import PeriodicSystem
+from rotorrandom.quantities import check_integer
+from rotorrandom.results import atomic_path
+from rotorrandom.studies.bending import BladeCaseLike, read_blade_case
+
+__all__ = [
+    "ALIAS_SHARE",
+    "Channel",
+    "channel_columns",
+    "needed_steps",
+    "time_series_study",
+    "write_csv",
+    "write_openfast",
+]
+
+#: Largest share of a channel's mean square a hover mode above the Nyquist frequency
+#: may carry (its folded resonance would otherwise show as a false peak in the band).
+ALIAS_SHARE = 1e-2
+
+#: Steps per revolution tried for the default, smallest first.
+STEP_CHOICES = tuple(2**j for j in range(5, 13))
+
+#: Welch segment of the standard error of the simulated RMS [revolutions].
+SEGMENT_REVOLUTIONS = 16
+
+#: Significant digits of the text files (CSV, OpenFAST-style .out).
+DIGITS = 10
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One recorded quantity: rows of the output matrix with a physical name and unit.
+
+    Attributes
+    ----------
+    name : str
+        Variable name (``root_moment``, ``stress`` ...).
+    unit : str
+        CF unit string.
+    long_name : str
+    rows : ndarray (k, n)
+        Output rows over the system's states (k = 1, or one per radius).
+    radius : ndarray or None
+        The radii [m] of the rows when the channel is along the blade (dim ``station``).
+    """
+
+    name: str
+    unit: str
+    long_name: str
+    rows: np.ndarray
+    radius: np.ndarray | None = None
+
+
+def _gust_filter(loads: Any) -> tuple[np.ndarray, Any]:
+    G, shaping = loads.input_factor()
+    if np.any(np.asarray(shaping.d) != 0):
+        raise InputError(
+            "gust.spectrum: its shaping filter has a feedthrough (a white part), so the "
+            "sampled gust has no finite variance; allowed are the first-order and dryden "
+            "gusts"
+        )
+    return np.asarray(G, dtype=float), shaping
+
+
+def _hover_bending(model: Any, loads: Any) -> tuple[PeriodicSystem, list[Channel]]:
+    """Blade + gust filters (augmented_system), converted to azimuth time."""
+    from rotorrandom.response.rms import augmented_system
+
+    G, shaping = _gust_filter(loads)
+    A, B, to_y, _ = augmented_system(model, loads)
+    n, N = A.shape[0], to_y.shape[1]
+    r = G.shape[1]
+    y = np.zeros((model.elements, n))
+    y[:, :N] = to_y  # deflections y = Phi Lambda^-1 (Lambda eta)
+    filt = np.zeros((r, n))
+    filt[:, 2 * N:] = np.kron(np.eye(r), np.atleast_2d(np.asarray(shaping.c, dtype=float)))
+    g = np.asarray(loads.force_coefficients, dtype=float)
+    # the gust at the elements: G = diag(g) L, gust = L xi (xi: the filter outputs)
+    spread = np.divide(G, g[:, None], out=np.zeros_like(G), where=g[:, None] != 0)
+    if loads.correlation == "full":
+        gust = [Channel("gust_velocity", "m s-1", "vertical gust velocity, uniform over the "
+                        "span (positive up)", filt[:1])]
+    else:
+        gust = [Channel("gust_velocity", "m s-1", "vertical gust velocity at the element "
+                        "midpoints (positive up)", spread @ filt,
+                        np.asarray(model.positions, dtype=float))]
+    omega = float(model.rotor_speed)
+    # time -> azimuth psi = Omega t: A / Omega, and unit white noise w(t) = sqrt(Omega) w(psi)
+    system = PeriodicSystem.constant(A / omega, B / math.sqrt(omega), filt)
+    channels = _blade_channels(model, y) + gust
+    return _with_outputs(system, channels), channels
+
+
+def _carries_moment(model: Any) -> np.ndarray:
+    """Joints whose moment is not identically zero (a hinge carries none)."""
+    return np.abs(np.asarray(model.moment_matrix)).sum(axis=1) > 0
+
+
+def _first_joint(model: Any) -> int:
+    """The innermost joint carrying moment: the blade root, or the first outboard of a hinge."""
+    return int(np.argmax(_carries_moment(model)))
+
+
+def _blade_channels(model: Any, y: np.ndarray) -> list[Channel]:
+    """Root moment, tip deflection, moments and stresses at the joints, from deflection rows."""
+    joints = np.asarray(model.joint_positions, dtype=float)
+    moment = np.asarray(model.moment_matrix, dtype=float) @ y
+    carries = _carries_moment(model)
+    first = _first_joint(model)
+    where = "root" if first == 0 else f"first joint outboard of the hinge, r = {joints[first]:.4g} m"
+    tip = float(np.asarray(model.positions)[-1])
+    channels = [
+        Channel("root_moment", "N m", f"flap bending moment at the blade root ({where})",
+                moment[first:first + 1]),
+        Channel("tip_deflection", "m", f"flap deflection of the outermost element (its midpoint, "
+                f"r = {tip:.4g} m)", y[-1:]),
+        Channel("bending_moment", "N m", "flap bending moment at the joints", moment[carries],
+                joints[carries]),
+    ]
+    if getattr(model, "stress_matrix", None) is not None:
+        stress = np.asarray(model.stress_matrix, dtype=float) @ y
+        channels.append(Channel("stress", "Pa", "flap bending stress at the joints (M / section "
+                                "modulus)", stress[carries], joints[carries]))
+    return channels
+
+
+def _forward_flight_bending(model: Any, gust: Any, settings: dict) -> tuple[PeriodicSystem,
+                                                                             list[Channel]]:
+    """forward_flight_system (all modes, physical states) in series with the gust filter."""
+    from rotorrandom.blade.forward_flight import forward_flight_system
+    from rotorrandom.flapping.equation import angle_of_attack_spectrum
+
+    omega, radius = float(model.rotor_speed), float(model.edges[-1])
+    blade = forward_flight_system(model, settings["advance_ratio"], input=settings["input"],
+                                  reverse_flow=settings["reverse_flow"],
+                                  theory=settings["theory"])
+    m = model.elements
+    spectrum = (gust.to_azimuth(omega) if settings["input"] == "gust"
+                else angle_of_attack_spectrum(gust, omega, radius))
+    shaping = spectrum.shaping_filter()
+    if np.any(np.asarray(shaping.d) != 0):
+        raise InputError("gust.spectrum: its shaping filter has a feedthrough (a white part); "
+                         "allowed are the first-order and dryden gusts")
+    driven = blade.series([shaping])
+    n = driven.n_states
+    y = np.zeros((m, n))
+    y[:, :m] = np.eye(m)
+    channels = _blade_channels(model, y)
+    row = np.zeros((1, n))
+    row[0, 2 * m:] = np.asarray(shaping.c, dtype=float).ravel()
+    # the input is the gust [m/s], or alpha = w / (0.7 Omega R) (eq. 3.1.2)
+    scale = 1.0 if settings["input"] == "gust" else 0.7 * omega * radius
+    channels.append(Channel("gust_velocity", "m s-1", "vertical gust velocity, uniform over the "
+                            "span (positive up)", scale * row))
+    if settings["input"] != "gust":
+        channels.append(Channel("angle_of_attack", "rad", "gust angle of attack w / (0.7 Omega "
+                                "R), eq. 3.1.2", row))
+    return _with_outputs(driven, channels), channels
+
+
+def _flapping(model: Any, gust: Any, mu: float) -> tuple[PeriodicSystem, list[Channel], float]:
+    """Eq. 3.1.1 with the blade's Lock number, driven by alpha of eq. 3.1.2."""
+    from rotorrandom.flapping.equation import FlappingEquation, angle_of_attack_spectrum
+    from rotorrandom.response.approximations import lock_number
+
+    gamma = lock_number(model)
+    omega, radius = float(model.rotor_speed), float(model.edges[-1])
+    equation = FlappingEquation.from_rotor(gamma, mu, theory="report")
+    shaping = angle_of_attack_spectrum(gust, omega, radius).shaping_filter()
+    driven = equation.to_periodic_system().series([shaping])
+    n = driven.n_states
+    alpha = np.zeros((1, n))
+    alpha[0, 2:] = np.asarray(shaping.c, dtype=float).ravel()
+    beta = np.zeros((1, n))
+    beta[0, 0] = 1.0
+    rate = np.zeros((1, n))
+    rate[0, 1] = omega  # d beta / dt = Omega d beta / d psi
+    channels = [
+        Channel("flapping_angle", "rad", "rigid-blade flapping angle beta, eq. 3.1.1", beta),
+        Channel("flapping_rate", "rad s-1", "flapping rate d beta / dt", rate),
+        Channel("gust_velocity", "m s-1", "vertical gust velocity, uniform over the disk "
+                "(positive up)", 0.7 * omega * radius * alpha),
+        Channel("angle_of_attack", "rad", "gust angle of attack w / (0.7 Omega R), eq. 3.1.2",
+                alpha),
+    ]
+    return _with_outputs(driven, channels), channels, gamma
+
+
+def _with_outputs(system: PeriodicSystem, channels: list[Channel]) -> PeriodicSystem:
+    """``system`` with constant output rows ``channels`` (and no feedthrough)."""
+    c = np.vstack([ch.rows for ch in channels])[None]
+    return PeriodicSystem(system.a, system.b, c, state_names=system.state_names,
+                          input_names=system.input_names)
+
+
+def needed_steps(model: Any, loads: Any, channels: list[Channel]) -> int:
+    """Smallest steps per revolution whose Nyquist frequency lies above the modes that matter.
+
+    A hover mode (coupled real modes, :func:`rotorrandom.bending_response`
+    ``method="real-modes"``) whose share alone of the exact mean square of a blade
+    channel (deflection, moment, stress) exceeds :data:`ALIAS_SHARE` must lie below
+    ``steps_per_rev / 2`` per rev (module docstring).
+
+    Parameters
+    ----------
+    model : ElementModel
+    loads : GustLoads
+    channels : list of Channel
+        The channels recorded (only their names are used).
+
+    Returns
+    -------
+    int
+        A power of two from :data:`STEP_CHOICES`.
+    """
+    from rotorrandom.response import bending_response
+
+    modal = bending_response(model, loads, method="real-modes", spectra=False)
+    frequency = np.asarray(modal.natural_frequency.values, dtype=float) / float(model.rotor_speed)
+    names = {ch.name for ch in channels}
+    keys = [k for k in ("deflection", "moment", "stress")
+            if k == "deflection" and "tip_deflection" in names
+            or k == "moment" and "bending_moment" in names or k == "stress" and k in names]
+    top = 0.0
+    for key in keys:
+        total = modal[f"mean_square_{key}"]
+        share = np.abs((modal[f"mode_contribution_{key}"] / total.where(total > 0)).values)
+        share = np.nan_to_num(share).reshape(share.shape[0], -1).max(axis=1)
+        if np.any(share > ALIAS_SHARE):
+            top = max(top, float(frequency[share > ALIAS_SHARE].max()))
+    for steps in STEP_CHOICES:
+        if steps / 2 > top:
+            return steps
+    return STEP_CHOICES[-1]
+
+
+def _regime(schema: Any, advance_ratio: float | None) -> float | None:
+    """mu of the run (None: hover)."""
+    if advance_ratio is not None:
+        from rotorrandom.flapping.equation import ADVANCE_RATIO
+
+        return float(ADVANCE_RATIO.check(advance_ratio))
+    return None if schema.flight is None else float(schema.flight.advance_ratio)
+
+
+def time_series_study(
+    case: BladeCaseLike,
+    *,
+    model: TimeSeriesModel = "bending",
+    advance_ratio: float | None = None,
+    revolutions: int = 200,
+    realizations: int = 1,
+    seed: int | None = 1967,
+    steps_per_rev: int | None = None,
+    elements: int | None = None,
+) -> xr.Dataset:
+    """Sampled records of a blade case in the gust, every channel with its unit.
+
+    Parameters
+    ----------
+    case : BladeCaseLike
+        A blade case file, ``"articulated"`` / ``"hingeless"``, or a validated case.
+    model : {"bending", "flapping"}
+        The elastic blade (rigid elements), or the rigid flapping blade of eq. 3.1.1
+        (hinged blades only).
+    advance_ratio : float, optional
+        Forward flight at this mu (default: the case's ``[flight]``, else hover).
+    revolutions : int
+        Record length [revolutions] (>= 1).
+    realizations : int
+        Independent records (>= 1).
+    seed : int or None
+        Seed of the records (None: fresh entropy, recorded in attrs ``seed_entropy``).
+    steps_per_rev : int, optional
+        Samples per revolution (default: :func:`needed_steps`, at least 32); one
+        that would alias a blade mode carrying more than :data:`ALIAS_SHARE` of a
+        channel's mean square is refused, as is one that misrepresents a periodic
+        system's time-averaged variance (:func:`rotorrandom.simulation.simulate`).
+    elements : int, optional
+        Rigid elements (default :attr:`BladeCaseFile.bending_elements`).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over ``realization`` and ``time`` [s] (with the coordinate ``azimuth`` [rad],
+        the blade azimuth mod 2 pi), each channel of the model (``root_moment`` [N m],
+        ``tip_deflection`` [m], ``bending_moment`` and ``stress`` [Pa] over ``station``
+        (joint radius [m]), ``gust_velocity`` [m s-1]; flapping: ``flapping_angle``
+        [rad], ``flapping_rate`` [rad s-1], ``gust_velocity``, ``angle_of_attack``
+        [rad]); and per channel ``<name>_rms`` (simulated, all records),
+        ``<name>_rms_standard_error`` and ``<name>_exact_rms`` (module docstring).
+        Attributes: ``model``, ``regime``, ``advance_ratio``, ``blade``, ``elements``,
+        ``rotor_speed``, ``steps_per_rev``, ``revolutions``, ``realizations``,
+        ``time_step``, ``gust_spectrum``, ``gust_sigma``, ``seed_entropy``,
+        ``channels`` (the names, in order).
+
+    Raises
+    ------
+    InputError
+        A bad value (the message names it); a flapping model of a cantilever blade;
+        a gust without a rational shaping filter, or one with a white part.
+    ResourceError
+        When the records would not fit in memory.
+    """
+    from rotorrandom.blade.definition import ELEMENTS
+    from rotorrandom.resources import require_memory
+    from rotorrandom.simulation import simulate
+    from rotorrandom.spectra.base import ScaledSpectrum
+
+    kind = check_option("model", model, TimeSeriesModel)
+    revolutions = check_integer("revolutions", revolutions, minimum=1)
+    realizations = check_integer("realizations", realizations, minimum=1)
+    if steps_per_rev is not None:
+        steps_per_rev = check_integer("steps_per_rev", steps_per_rev, minimum=2)
+    schema = read_blade_case(case)
+    built = schema.build()
+    count = schema.bending_elements if elements is None else ELEMENTS.check(elements)
+    blade_model = built.blade.discretize(count)
+    loads = schema.loads(blade_model)
+    mu = _regime(schema, advance_ratio)
+    gust = built.gust_spectrum
+    attrs: dict[str, Any] = {}
+    if kind == "flapping" or mu is not None:
+        if not hasattr(gust, "shaping_filter") or schema.gust.correlation != "full":
+            raise InputError(
+                f"gust: {schema.gust.spectrum!r} with correlation {schema.gust.correlation!r}; "
+                "forward flight and flapping take a rational gust (first-order or dryden) "
+                "uniform over the span, correlation 'full'"
+            )
+        if getattr(gust, "quantity_unit", None) not in ("m/s", "m s-1"):
+            gust = ScaledSpectrum(gust, 1.0, quantity_unit="m/s")  # [gust] sigma is in m/s
+    if kind == "flapping":
+        if built.blade.root != "hinged":
+            raise InputError(
+                f"model = 'flapping': the rigid flapping blade of eq. 3.1.1 is hinged; the "
+                f"case's blade root is {built.blade.root!r}; allowed is model = 'bending'"
+            )
+        system, channels, gamma = _flapping(blade_model, gust, 0.0 if mu is None else mu)
+        attrs.update(lock_number=gamma, equation="eq. 3.1.1 (report), input alpha of eq. 3.1.2")
+    elif mu is None:
+        system, channels = _hover_bending(blade_model, loads)
+    else:
+        from rotorrandom.studies.forward_flight import _settings
+
+        mu, theory, reverse, input_kind, _ = _settings(schema, mu, None, None, None, None)
+        settings = {"advance_ratio": mu, "theory": theory, "reverse_flow": reverse,
+                    "input": input_kind}
+        system, channels = _forward_flight_bending(blade_model, gust, settings)
+        attrs.update(theory=theory, reverse_flow=int(reverse), input=input_kind)
+    names = [f"{ch.name}{i}" for ch in channels for i in range(ch.rows.shape[0])]
+    system = PeriodicSystem(system.a, system.b, system.c, output_names=names)
+
+    least = 32 if kind == "flapping" else max(32, needed_steps(blade_model, loads, channels))
+    if steps_per_rev is None:
+        steps_per_rev = least
+    elif steps_per_rev < least:
+        raise InputError(
+            f"steps_per_rev = {steps_per_rev}: the Nyquist frequency {steps_per_rev / 2:g}/rev "
+            f"lies below a blade mode carrying more than {ALIAS_SHARE:g} of a channel's mean "
+            f"square, whose resonance would fold into the spectrum; allowed is steps_per_rev "
+            f">= {least} for this case"
+        )
+    samples = revolutions * steps_per_rev
+    outputs, states = system.n_outputs, system.n_states
+    nbytes = 8.0 * realizations * (3 * samples * outputs
+                                   + 3 * min(50, revolutions) * steps_per_rev * states)
+    require_memory(
+        f"revolutions = {revolutions}, realizations = {realizations}, steps_per_rev = "
+        f"{steps_per_rev}", nbytes,
+        f"{realizations} x {samples} samples x {outputs} channels, 3 copies of 8 bytes; use "
+        "fewer revolutions, realisations or elements",
+    )
+    sim = simulate(system, revolutions=revolutions, realizations=realizations,
+                   steps_per_rev=steps_per_rev, rng=seed, store_records=True,
+                   segment_revolutions=min(SEGMENT_REVOLUTIONS, revolutions))
+    record = np.asarray(sim["record"].values)  # (realization, time, output)
+    exact_var = np.asarray(sim["exact_variance_by_azimuth"].values).mean(axis=0)
+    psd = np.asarray(sim["psd"].values)  # (omega, output), two-sided per rev
+    d_omega = 1.0 / min(SEGMENT_REVOLUTIONS, revolutions)
+    duration = 2 * np.pi * revolutions  # azimuth
+    var_of_var = 4 * np.pi / duration * np.sum(psd**2, axis=0) * d_omega / realizations
+    simulated_var = np.mean(record**2, axis=(0, 1))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rms_se = np.where(simulated_var > 0, np.sqrt(var_of_var) / (2 * np.sqrt(simulated_var)),
+                          0.0)
+
+    omega = float(blade_model.rotor_speed)
+    psi = np.arange(samples) * 2 * np.pi / steps_per_rev
+    data: dict[str, Any] = {}
+    coords: dict[str, Any] = {
+        "realization": ("realization", np.arange(realizations),
+                        {"units": "1", "long_name": "independent record"}),
+        "time": ("time", psi / omega, {"units": "s", "long_name": "time"}),
+        "azimuth": ("time", np.mod(psi, 2 * np.pi),
+                    {"units": "rad", "long_name": "blade azimuth psi = Omega t, mod 2 pi"}),
+    }
+    start = 0
+    for ch in channels:
+        k = ch.rows.shape[0]
+        part = slice(start, start + k)
+        start += k
+        base = {"units": ch.unit, "long_name": ch.long_name}
+        if ch.name == "root_moment":
+            base["radius_m"] = float(blade_model.joint_positions[_first_joint(blade_model)])
+        if ch.radius is None:
+            values, dims, one = record[:, :, start - 1], ("realization", "time"), ()
+            pick = start - 1
+        else:
+            dim = "element" if ch.name == "gust_velocity" else "station"
+            coords[dim] = (dim, ch.radius, {"units": "m", "long_name": "joint radius"
+                                            if dim == "station" else "element midpoint radius"})
+            values, dims, one = record[:, :, part], ("realization", "time", dim), (dim,)
+            pick = part
+        data[ch.name] = (dims, values, base)
+        data[f"{ch.name}_rms"] = (one, np.sqrt(simulated_var[pick]),
+                                  {**base, "long_name": f"RMS of the simulated {ch.name}, "
+                                   "all records"})
+        data[f"{ch.name}_rms_standard_error"] = (one, rms_se[pick], {
+            **base, "long_name": "sampling standard error of the simulated RMS (record "
+            "length and PSD, Bendat & Piersol 2010 Section 8.2)"})
+        data[f"{ch.name}_exact_rms"] = (one, np.sqrt(np.clip(exact_var[pick], 0, None)), {
+            **base, "long_name": "exact RMS (periodic Lyapunov of the exact discretisation, "
+            "time average at the sampled azimuths)"})
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs = {
+        "model": kind,
+        "regime": "hover" if mu is None else "forward flight",
+        "advance_ratio": 0.0 if mu is None else mu,
+        "blade": built.blade.name,
+        "root": built.blade.root,
+        "elements": int(blade_model.elements),
+        "rotor_speed": omega,
+        "tip_radius": float(blade_model.edges[-1]),
+        "steps_per_rev": int(steps_per_rev),
+        "revolutions": int(revolutions),
+        "realizations": int(realizations),
+        "time_step": 2 * np.pi / steps_per_rev / omega,
+        "gust_spectrum": schema.gust.spectrum,
+        "gust_sigma": float(schema.gust.sigma),
+        "correlation": schema.gust.correlation,
+        "seed_entropy": sim.attrs["seed_entropy"],
+        "channels": " ".join(ch.name for ch in channels),
+        "method": "exact discretisation of the blade (or flapping) system with the gust "
+        "shaping filter, stationary start (rotorrandom.simulation.simulate)",
+        **attrs,
+    }
+    return ds
+
+
+def channel_columns(ds: xr.Dataset, realization: int = 0) -> list[tuple[str, str, np.ndarray]]:
+    """The columns of the text files: ``(name, unit, values)``, time first.
+
+    ``time``, ``azimuth``, then each channel of ``ds.attrs["channels"]`` of the one
+    ``realization``; a channel along the blade gives one column per radius, named
+    ``<name>_r<radius>m`` (radius in m, 4 significant digits).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`time_series_study`.
+    realization : int
+        The record written.
+
+    Returns
+    -------
+    list of (str, str, ndarray)
+    """
+    columns = [("time", ds["time"].attrs["units"], ds["time"].values),
+               ("azimuth", ds["azimuth"].attrs["units"], ds["azimuth"].values)]
+    for name in ds.attrs["channels"].split():
+        var = ds[name].isel(realization=realization)
+        unit = var.attrs["units"]
+        if var.ndim == 1:
+            columns.append((name, unit, var.values))
+            continue
+        dim = var.dims[1]
+        for j, r in enumerate(ds[dim].values):
+            columns.append((f"{name}_r{r:.4g}m", unit, var.values[:, j]))
+    return columns
+
+
+def _table(ds: xr.Dataset) -> tuple[list[tuple[str, str, np.ndarray]], np.ndarray]:
+    columns = channel_columns(ds)
+    return columns, np.column_stack([c[2] for c in columns])
+
+
+def write_csv(ds: xr.Dataset, path: str | Path) -> Path:
+    """Realisation 0 as CSV: one header line ``name [unit]``, time column first (atomic).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`time_series_study`.
+    path : path-like
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    columns, values = _table(ds)
+    header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
+    with atomic_path(path) as tmp:
+        np.savetxt(tmp, values, delimiter=",", header=header, comments="", fmt=f"%.{DIGITS}g")
+    return Path(path)
+
+
+def openfast_unit(unit: str) -> str:
+    """A CF unit with ``.`` for the product (``N m`` -> ``N.m``): no blank inside a column.
+
+    Parameters
+    ----------
+    unit : str
+
+    Returns
+    -------
+    str
+        Also a UDUNITS/CF unit string.
+    """
+    return ".".join(unit.split())
+
+
+def write_openfast(ds: xr.Dataset, path: str | Path) -> Path:
+    """Realisation 0 as an OpenFAST-style text table (atomic).
+
+    Tab-separated, time column first, exactly two header lines: the channel names,
+    then their units in parentheses (``(s)``, ``(N.m)``, ``(m.s-1)``: the CF units of
+    the NetCDF file with ``.`` for the product, so no unit holds a blank), as the
+    ``.out`` files of OpenFAST (J. Jonkman, OpenFAST documentation, output files).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`time_series_study`.
+    path : path-like
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    columns, values = _table(ds)
+    names = "\t".join(name for name, _, _ in columns)
+    units = "\t".join(f"({openfast_unit(unit)})" for _, unit, _ in columns)
+    with atomic_path(path) as tmp:
+        np.savetxt(tmp, values, delimiter="\t", header=f"{names}\n{units}", comments="",
+                   fmt=f"%.{DIGITS}g")
+    return Path(path)
