@@ -25,12 +25,11 @@ are rows of the system's output matrix, so every channel is exact at the samples
 
 Aliasing of the spectra. The samples are exact, but a record's spectrum holds,
 folded below the Nyquist frequency ``steps_per_rev / 2`` per rev, whatever the
-process has above it. The blade's lightly damped elastic modes above the Nyquist
-frequency would fold into the band as false peaks; :func:`needed_steps` refuses a
-``steps_per_rev`` for which a hover mode carrying more than :data:`ALIAS_SHARE` of
-the mean square of a channel (its share alone, coupled real modes,
-:func:`rotorrandom.bending_response` ``method="real-modes"``) lies above it, and the
-default is the smallest power of two that passes.
+process has above it: the gust's slowly falling tail, and the blade's lightly
+damped elastic modes above the Nyquist frequency as false peaks. :func:`alias_error`
+evaluates that excess over the case's PSD band (``[bending] omega_max_per_rev``);
+a ``steps_per_rev`` whose excess exceeds :data:`ALIAS_TOLERANCE` is refused, and
+the default is the smallest power of two that passes (:func:`needed_steps`).
 
 Exact RMS: the time average of the exact periodic (constant: Lyapunov) variance of
 the discretised system at the sampled azimuths (:func:`~rotorrandom.simulation.simulate`'s
@@ -59,7 +58,8 @@ from rotorrandom.results import atomic_path
 from rotorrandom.studies.bending import BladeCaseLike, read_blade_case
 
 __all__ = [
-    "ALIAS_SHARE",
+    "ALIAS_TOLERANCE",
+    "alias_error",
     "Channel",
     "channel_columns",
     "needed_steps",
@@ -68,9 +68,14 @@ __all__ = [
     "write_openfast",
 ]
 
-#: Largest share of a channel's mean square a hover mode above the Nyquist frequency
-#: may carry (its folded resonance would otherwise show as a false peak in the band).
-ALIAS_SHARE = 1e-2
+#: Largest relative excess of a record's spectrum over the continuous one, from
+#: aliasing, in the case's PSD band (below the 1/sqrt(n_d) sampling error of a Welch
+#: estimate of up to 2500 averages).
+ALIAS_TOLERANCE = 0.02
+
+#: Folds ``|k|`` of the sampling frequency summed in :func:`alias_error` (every channel's
+#: spectrum falls at least as omega^-2, so the folds beyond add < 1 % of the first).
+ALIAS_FOLDS = 8
 
 #: Steps per revolution tried for the default, smallest first.
 STEP_CHOICES = tuple(2**j for j in range(5, 13))
@@ -248,43 +253,69 @@ def _with_outputs(system: PeriodicSystem, channels: list[Channel]) -> PeriodicSy
                           input_names=system.input_names)
 
 
-def needed_steps(model: Any, loads: Any, channels: list[Channel]) -> int:
-    """Smallest steps per revolution whose Nyquist frequency lies above the modes that matter.
+def _constant_psd(system: PeriodicSystem, omega: np.ndarray) -> np.ndarray:
+    """Two-sided PSDs (omega, output) per rad of azimuth of the system's mean coefficients.
 
-    A hover mode (coupled real modes, :func:`rotorrandom.bending_response`
-    ``method="real-modes"``) whose share alone of the exact mean square of a blade
-    channel (deflection, moment, stress) exceeds :data:`ALIAS_SHARE` must lie below
-    ``steps_per_rev / 2`` per rev (module docstring).
+    ``S(omega) = |C (i omega - A)^-1 B|^2 / (2 pi)`` summed over the unit white
+    inputs (E[w w^T] = delta: two-sided density 1 / (2 pi)).
+    """
+    k = system.harmonics
+    a, b, c = (np.real(x[k]) for x in (system.a, system.b, system.c))
+    n = a.shape[0]
+    resolvent = 1j * omega[:, None, None] * np.eye(n) - a
+    transfer = c @ np.linalg.solve(resolvent, np.broadcast_to(b, (omega.size, *b.shape)))
+    return np.sum(np.abs(transfer) ** 2, axis=2) / (2 * np.pi)
+
+
+def alias_error(system: PeriodicSystem, steps_per_rev: int, band: float) -> float:
+    """Largest relative excess of the sampled record's spectrum over the continuous one.
+
+    A record sampled ``steps_per_rev`` times per revolution has the spectrum
+    ``sum_k S(omega + k omega_s)``, ``omega_s = steps_per_rev`` per rev (the
+    Poisson sum; Bendat & Piersol 2010, Section 10.3.3); its relative excess
+    ``sum_{k != 0} S(omega + k omega_s) / S(omega)`` is evaluated for every output
+    at ``0 < omega <= band`` per rev (grid 1/32 per rev, ``|k| <= ALIAS_FOLDS``),
+    with the system's mean coefficients: exact for the constant (hover) system,
+    the mean-coefficient proxy for a periodic one.
 
     Parameters
     ----------
-    model : ElementModel
-    loads : GustLoads
-    channels : list of Channel
-        The channels recorded (only their names are used).
+    system : PeriodicSystem
+        Driven by unit white noise, in azimuth time.
+    steps_per_rev : int
+    band : float
+        Upper end of the band [per rev].
+
+    Returns
+    -------
+    float
+    """
+    omega = np.linspace(0.0, band, int(math.ceil(32 * band)) + 1)[1:]  # a rate has S(0) = 0
+    direct = _constant_psd(system, omega)
+    folds = [k for k in range(-ALIAS_FOLDS, ALIAS_FOLDS + 1) if k != 0]
+    shifted = np.abs(omega[None, :] + steps_per_rev * np.asarray(folds)[:, None]).ravel()
+    folded = _constant_psd(system, shifted).reshape(len(folds), omega.size, -1).sum(axis=0)
+    tiny = np.finfo(float).tiny
+    return float(np.max(folded / np.maximum(direct, tiny)))
+
+
+def needed_steps(system: PeriodicSystem, band: float) -> int:
+    """Smallest steps per revolution (of :data:`STEP_CHOICES`) with an aliasing error
+    (:func:`alias_error`) of at most :data:`ALIAS_TOLERANCE` up to ``band`` per rev.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+    band : float
+        [per rev]
 
     Returns
     -------
     int
-        A power of two from :data:`STEP_CHOICES`.
+        The last choice when none passes.
     """
-    from rotorrandom.response import bending_response
-
-    modal = bending_response(model, loads, method="real-modes", spectra=False)
-    frequency = np.asarray(modal.natural_frequency.values, dtype=float) / float(model.rotor_speed)
-    names = {ch.name for ch in channels}
-    keys = [k for k in ("deflection", "moment", "stress")
-            if k == "deflection" and "tip_deflection" in names
-            or k == "moment" and "bending_moment" in names or k == "stress" and k in names]
-    top = 0.0
-    for key in keys:
-        total = modal[f"mean_square_{key}"]
-        share = np.abs((modal[f"mode_contribution_{key}"] / total.where(total > 0)).values)
-        share = np.nan_to_num(share).reshape(share.shape[0], -1).max(axis=1)
-        if np.any(share > ALIAS_SHARE):
-            top = max(top, float(frequency[share > ALIAS_SHARE].max()))
     for steps in STEP_CHOICES:
-        if steps / 2 > top:
+        if steps / 2 > band and alias_error(system, steps, band) <= ALIAS_TOLERANCE:
             return steps
     return STEP_CHOICES[-1]
 
@@ -327,9 +358,9 @@ def time_series_study(
     seed : int or None
         Seed of the records (None: fresh entropy, recorded in attrs ``seed_entropy``).
     steps_per_rev : int, optional
-        Samples per revolution (default: :func:`needed_steps`, at least 32); one
-        that would alias a blade mode carrying more than :data:`ALIAS_SHARE` of a
-        channel's mean square is refused, as is one that misrepresents a periodic
+        Samples per revolution (default: :func:`needed_steps`); one whose spectra
+        would alias by more than :data:`ALIAS_TOLERANCE` in the case's PSD band
+        (:func:`alias_error`) is refused, as is one that misrepresents a periodic
         system's time-averaged variance (:func:`rotorrandom.simulation.simulate`).
     elements : int, optional
         Rigid elements (default :attr:`BladeCaseFile.bending_elements`).
@@ -345,7 +376,8 @@ def time_series_study(
         [rad]); and per channel ``<name>_rms`` (simulated, all records),
         ``<name>_rms_standard_error`` and ``<name>_exact_rms`` (module docstring).
         Attributes: ``model``, ``regime``, ``advance_ratio``, ``blade``, ``elements``,
-        ``rotor_speed``, ``steps_per_rev``, ``revolutions``, ``realizations``,
+        ``rotor_speed``, ``steps_per_rev``, ``alias_free_band_per_rev`` and
+        ``alias_error`` (:func:`alias_error`), ``revolutions``, ``realizations``,
         ``time_step``, ``gust_spectrum``, ``gust_sigma``, ``seed_entropy``,
         ``channels`` (the names, in order).
 
@@ -405,16 +437,18 @@ def time_series_study(
     names = [f"{ch.name}{i}" for ch in channels for i in range(ch.rows.shape[0])]
     system = PeriodicSystem(system.a, system.b, system.c, output_names=names)
 
-    least = 32 if kind == "flapping" else max(32, needed_steps(blade_model, loads, channels))
+    band = float(schema.bending.omega_max_per_rev)
     if steps_per_rev is None:
-        steps_per_rev = least
-    elif steps_per_rev < least:
-        raise InputError(
-            f"steps_per_rev = {steps_per_rev}: the Nyquist frequency {steps_per_rev / 2:g}/rev "
-            f"lies below a blade mode carrying more than {ALIAS_SHARE:g} of a channel's mean "
-            f"square, whose resonance would fold into the spectrum; allowed is steps_per_rev "
-            f">= {least} for this case"
-        )
+        steps_per_rev = needed_steps(system, band)
+    else:
+        error = alias_error(system, steps_per_rev, band) if steps_per_rev / 2 > band else np.inf
+        if error > ALIAS_TOLERANCE:
+            raise InputError(
+                f"steps_per_rev = {steps_per_rev}: the records' spectra would alias, by up to "
+                f"{error:.3g} (relative) below [bending] omega_max_per_rev = {band:g}/rev; "
+                f"allowed is steps_per_rev >= {needed_steps(system, band)} for this case "
+                f"(aliasing <= {ALIAS_TOLERANCE:g})"
+            )
     samples = revolutions * steps_per_rev
     outputs, states = system.n_outputs, system.n_states
     nbytes = 8.0 * realizations * (3 * samples * outputs
@@ -487,6 +521,8 @@ def time_series_study(
         "rotor_speed": omega,
         "tip_radius": float(blade_model.edges[-1]),
         "steps_per_rev": int(steps_per_rev),
+        "alias_free_band_per_rev": band,
+        "alias_error": alias_error(system, steps_per_rev, band),
         "revolutions": int(revolutions),
         "realizations": int(realizations),
         "time_step": 2 * np.pi / steps_per_rev / omega,
