@@ -68,11 +68,12 @@ RUNS: dict[str, list[str]] = {
                 "--realizations", "2"],
     "sweep": ["sweep", "{tmp}/sweep.toml", "--out", "{out}", "--workers", "0", "--no-progress"],
     "manoeuvre": ["manoeuvre", "{tmp}/manoeuvre.toml", "--out", "{out}"],
+    "simulate": ["simulate", "--out", "{out}", "--elements", "4", "--revolutions", "20"],
 }
 # commands whose inputs are a case file (packaged by default, or given)
 # (analyze reads a case only with --case: the rig's record carries the rotor's values)
 WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "sweep", "manoeuvre",
-             "fatigue"}
+             "fatigue", "simulate"}
 
 
 @pytest.fixture(scope="module")

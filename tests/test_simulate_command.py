@@ -20,8 +20,6 @@ independent records.
 
 from __future__ import annotations
 
-import warnings
-
 import cf_units
 import numpy as np
 import pandas as pd
@@ -103,8 +101,10 @@ def test_hover_psd_from_the_files_is_the_exact_psd_within_sampling_error(hover):
     stress = ds["stress"].isel(station=station).values
     est_m = welch_psd(moment, 1 / dt, resolution=resolution, confidence=0.99,
                       quantity_unit="N m")
-    est_s = welch_psd(stress, 1 / dt, resolution=resolution, confidence=0.99, quantity_unit="Pa")
-    assert est_m.attrs["frequency_unit"] == "rad/s" and est_m.attrs["sides"] == "two"
+    est_s = welch_psd(stress, 1 / dt, resolution=resolution, confidence=0.99,
+                      quantity_unit="Pa")
+    assert est_m.attrs["frequency_unit"] == "rad/s"
+    assert est_m.attrs["sides"] == "two"
     assert est_m.attrs["effective_averages"] > 150
     omega = est_m["omega"].values
     # from the 2nd bin: the Hann main lobe (2 bins each side) of the first reaches DC,
@@ -166,18 +166,20 @@ def test_units_on_every_variable_column_and_out_line(hover):
     out, ds, text = hover
     with xr.open_dataset(out / "time_series.nc", engine="h5netcdf") as raw:
         for name, var in raw.variables.items():
-            assert "units" in var.attrs and _parses(var.attrs["units"]), name
+            assert "units" in var.attrs, name
+            assert _parses(var.attrs["units"]), name
         assert not any(str(n).startswith("output") for n in raw.variables)
     header = (out / "time_series.csv").read_text().splitlines()[0].split(",")
     assert header[0] == "time [s]"
     for column in header:
         name, _, unit = column.partition(" [")
-        assert unit.endswith("]") and _parses(unit[:-1]), column
+        assert unit.endswith("]"), column
+        assert _parses(unit[:-1]), column
     lines = (out / "time_series.out").read_text().splitlines()
     names, unit_line = lines[0].split("\t"), lines[1].split("\t")
-    assert names[0] == "time" and unit_line[0] == "(s)" and len(names) == len(unit_line)
+    assert (names[0], unit_line[0], len(names)) == ("time", "(s)", len(unit_line))
     for unit in unit_line:
-        assert unit.startswith("(") and unit.endswith(")") and " " not in unit
+        assert (unit[0], unit[-1], " " in unit) == ("(", ")", False), unit
         assert _parses(unit[1:-1]), unit
     # exactly two header lines: the third line is numbers
     assert all(np.isfinite(float(x)) for x in lines[2].split("\t"))
@@ -191,7 +193,7 @@ def test_units_on_every_variable_column_and_out_line(hover):
         np.testing.assert_allclose(table[f"stress_r{r:.4g}m"], ds["stress"].values[0, :, j],
                                    rtol=1e-9)
     # the console table has a unit on every row and says which record the text files hold
-    assert "N m" in text and "Pa" in text and "m s-1" in text
+    assert all(unit in text for unit in ("N m", "Pa", "m s-1")), text
     assert "CSV and .out hold record 0" in text
 
 
@@ -209,10 +211,11 @@ def test_forward_flight_rms_agrees_with_the_forward_flight_study(tmp_path):
     from rotorrandom.studies.forward_flight import forward_flight_study
 
     code, text = _run([_narrow_case(tmp_path), "--out", str(tmp_path / "out"), "--elements",
-                       str(ELEMENTS), "--advance-ratio", "0.3", "--revolutions", "100", "--realizations", "8"])
+                       str(ELEMENTS), "--advance-ratio", "0.3", "--revolutions", "100",
+                       "--realizations", "8"])
     assert code == 0, text
     ds = xr.open_dataset(tmp_path / "out" / "time_series.nc", engine="h5netcdf").load()
-    assert ds.attrs["regime"] == "forward flight" and ds.attrs["steps_per_rev"] == 64
+    assert (ds.attrs["regime"], ds.attrs["steps_per_rev"]) == ("forward flight", 64)
     study = forward_flight_study("articulated", 0.3, elements=ELEMENTS)
     joint = int(np.argmin(np.abs(study["joint"].values - ds["station"].values[2])))
     checks = [
@@ -260,23 +263,20 @@ def test_flapping_rms_agrees_with_the_periodic_covariance(tmp_path):
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (["--revolutions", "-3"], "revolutions = -3"),
-        (["--realizations", "0"], "realizations = 0"),
-        (["--steps-per-rev", "4"], "steps_per_rev = 4"),
-        (["--advance-ratio", "-1"], "advance_ratio = -1"),
-        (["--model", "flapping", "hingeless"], "model = 'flapping'"),
+        (["articulated", "--revolutions", "-3"], "revolutions = -3"),
+        (["articulated", "--realizations", "0"], "realizations = 0"),
+        (["articulated", "--steps-per-rev", "4"], "steps_per_rev = 4"),
+        (["articulated", "--advance-ratio", "-1"], "advance_ratio = -1"),
+        (["hingeless", "--model", "flapping"], "model = 'flapping'"),
         (["no-such-case"], "no-such-case"),
     ],
 )
 def test_bad_inputs_give_one_line_errors(tmp_path, args, needle):
-    case = [] if any(not a.startswith("-") and a[0].isalpha() and "-" in a or a == "hingeless"
-                     for a in args) else ["articulated"]
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        code, text = _run([*case, "--out", str(tmp_path / "x"), "--elements", "4", *args])
+    code, text = _run([*args, "--out", str(tmp_path / "x"), "--elements", "4"])
     assert code == 1, text
     lines = text.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("Error:"), text
+    assert len(lines) == 1, text
+    assert lines[0].startswith("Error:"), text
     assert needle in lines[0], text
     assert not (tmp_path / "x").exists()
 
@@ -286,4 +286,5 @@ def test_memory_guard_names_the_inputs(tmp_path, monkeypatch):
     code, text = _run(["articulated", "--out", str(tmp_path / "x"), "--elements", "4",
                        "--revolutions", "5000"])
     assert code == 1, text
-    assert "revolutions = 5000" in text and "memory" in text
+    assert "revolutions = 5000" in text
+    assert "memory" in text

@@ -59,8 +59,8 @@ from rotorrandom.studies.bending import BladeCaseLike, read_blade_case
 
 __all__ = [
     "ALIAS_TOLERANCE",
-    "alias_error",
     "Channel",
+    "alias_error",
     "channel_columns",
     "needed_steps",
     "time_series_study",
@@ -167,7 +167,8 @@ def _blade_channels(model: Any, y: np.ndarray) -> list[Channel]:
     moment = np.asarray(model.moment_matrix, dtype=float) @ y
     carries = _carries_moment(model)
     first = _first_joint(model)
-    where = "root" if first == 0 else f"first joint outboard of the hinge, r = {joints[first]:.4g} m"
+    where = ("root" if first == 0
+             else f"first joint outboard of the hinge, r = {joints[first]:.4g} m")
     tip = float(np.asarray(model.positions)[-1])
     channels = [
         Channel("root_moment", "N m", f"flap bending moment at the blade root ({where})",
@@ -290,7 +291,7 @@ def alias_error(system: PeriodicSystem, steps_per_rev: int, band: float) -> floa
     -------
     float
     """
-    omega = np.linspace(0.0, band, int(math.ceil(32 * band)) + 1)[1:]  # a rate has S(0) = 0
+    omega = np.linspace(0.0, band, math.ceil(32 * band) + 1)[1:]  # a rate has S(0) = 0
     direct = _constant_psd(system, omega)
     folds = [k for k in range(-ALIAS_FOLDS, ALIAS_FOLDS + 1) if k != 0]
     shifted = np.abs(omega[None, :] + steps_per_rev * np.asarray(folds)[:, None]).ravel()
