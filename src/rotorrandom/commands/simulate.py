@@ -72,6 +72,10 @@ def command(case: str, out: Path, model: str, revolutions: int, realizations: in
         f"samples per rev (time step {a['time_step']:.4g} s)"
     )
     _rms_table(ds)
+    click.echo("difference in standard errors of the simulated RMS (record length and PSD); "
+               "exact: periodic Lyapunov of the exact discretisation")
+    if "stress" in ds:
+        click.echo("bending moments at the stations: in the files")
     click.echo("the NetCDF holds every record; the CSV and .out hold record 0")
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "time_series.nc")
@@ -82,13 +86,19 @@ def command(case: str, out: Path, model: str, revolutions: int, realizations: in
 
 
 def _rms_table(ds) -> None:
-    """Simulated RMS of each channel against the exact RMS, with units."""
+    """Simulated RMS of each channel against the exact RMS, with units.
+
+    With stresses, the bending moments at the stations (the stresses times the
+    section modulus) are left to the files.
+    """
     from rotorrandom.studies.time_series import channel_columns
 
     click.echo(f"{'channel':>24} {'unit':>7} {'RMS simulated':>14} {'std. error':>11} "
                f"{'RMS exact':>12} {'difference':>11}")
     for name, unit, _ in channel_columns(ds)[2:]:
         var, where = _split(ds, name)
+        if var == "bending_moment" and "stress" in ds:
+            continue
         sim = float(ds[f"{var}_rms"].isel(where).values)
         se = float(ds[f"{var}_rms_standard_error"].isel(where).values)
         exact = float(ds[f"{var}_exact_rms"].isel(where).values)

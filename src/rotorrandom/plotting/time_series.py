@@ -14,7 +14,6 @@ SHOWN_REVOLUTIONS = 10
 #: (variable, axis label) of the panels, in order; the first present ones are drawn.
 _PANELS = (
     ("gust_velocity", "gust w [m/s]"),
-    ("angle_of_attack", "alpha [deg]"),
     ("flapping_angle", "flapping beta [deg]"),
     ("flapping_rate", "d beta/dt [deg/s]"),
     ("root_moment", "root moment [N m]"),
@@ -22,12 +21,14 @@ _PANELS = (
     ("stress", "stress [MPa]"),
 )
 #: display scales of the panels (the data keep SI units)
-_SCALE = {"angle_of_attack": 180 / np.pi, "flapping_angle": 180 / np.pi,
+_SCALE = {"flapping_angle": 180 / np.pi,
           "flapping_rate": 180 / np.pi, "tip_deflection": 1e3, "stress": 1e-6}
 
 
 def time_series_figure(ds: xr.Dataset, case: str = "") -> Figure:
-    """Gust, root moment, tip deflection and the largest stress (or flapping) against time.
+    """Gust, root moment, tip deflection and the largest stress (or beta, beta') against time.
+
+    The angle of attack of a flapping run (the gust scaled, eq. 3.1.2) is not drawn.
 
     Parameters
     ----------
