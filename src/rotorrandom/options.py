@@ -189,6 +189,10 @@ Sampling = Literal["fixed-point", "rotational"]
 #: turbulence/box.py): x forward, y starboard, z up the shaft (drives flapping).
 VelocityComponent = Literal["x", "y", "z"]
 __all__ += ["Sampling", "TurbulenceKind", "VelocityComponent"]
+# issue 16: the convention of written spectra (spectra/conventions.py, --psd-convention)
+PsdConvention = Literal["two-sided-rad", "one-sided-hz"]
+"""Written spectra: two-sided per rad/s (the package's own), or one-sided per Hz."""
+__all__ += ["PsdConvention"]
 # issue 16: the model whose time series ``rotorrandom simulate`` writes (studies/time_series.py)
 TimeSeriesModel = Literal["bending", "flapping"]
 """The elastic blade (rigid elements), or the rigid flapping blade of eq. 3.1.1."""

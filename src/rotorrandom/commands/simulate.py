@@ -71,11 +71,7 @@ def command(case: str, out: Path, model: str, revolutions: int, realizations: in
         f"revolutions = {float(ds['time'][-1]) + a['time_step']:.4g} s, {a['steps_per_rev']} "
         f"samples per rev (time step {a['time_step']:.4g} s)"
     )
-    _rms_table(ds)
-    click.echo("difference in standard errors of the simulated RMS (record length and PSD); "
-               "exact: periodic Lyapunov of the exact discretisation")
-    if "stress" in ds:
-        click.echo("bending moments at the stations: in the files")
+    _rms_tables(ds, out)
     click.echo("the NetCDF holds every record; the CSV and .out hold record 0")
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(ds, out / "time_series.nc")
@@ -85,32 +81,45 @@ def command(case: str, out: Path, model: str, revolutions: int, realizations: in
     echo_written(out)
 
 
-def _rms_table(ds) -> None:
-    """Simulated RMS of each channel against the exact RMS, with units.
+def _rms_tables(ds, out: Path) -> None:
+    """Simulated RMS of each channel against the exact RMS, units on every column.
 
-    With stresses, the bending moments at the stations (the stresses times the
-    section modulus) are left to the files.
+    Two tables: the channels of one value (rows: simulated RMS, its standard error,
+    exact RMS), and the channels along the blade by joint radius.
     """
-    from rotorrandom.studies.time_series import channel_columns
+    from rotorrandom.commands.output import Column, Table, emit_table
 
-    click.echo(f"{'channel':>24} {'unit':>7} {'RMS simulated':>14} {'std. error':>11} "
-               f"{'RMS exact':>12} {'difference':>11}")
-    for name, unit, _ in channel_columns(ds)[2:]:
-        var, where = _split(ds, name)
-        if var == "bending_moment" and "stress" in ds:
-            continue
-        sim = float(ds[f"{var}_rms"].isel(where).values)
-        se = float(ds[f"{var}_rms_standard_error"].isel(where).values)
-        exact = float(ds[f"{var}_exact_rms"].isel(where).values)
-        diff = f"{(sim - exact) / se:+.2f} se" if se > 0 else ""
-        click.echo(f"{name:>24} {unit:>7} {sim:14.5g} {se:11.3g} {exact:12.5g} {diff:>11}")
-
-
-def _split(ds, column: str) -> tuple[str, dict]:
-    """The variable and station index of a text-file column name (``stress_r1.676m``)."""
-    if column in ds:
-        return column, {}
-    var, _, radius = column.rpartition("_r")
-    dim = ds[var].dims[-1]
-    index = [f"{r:.4g}" for r in ds[dim].values].index(radius.removesuffix("m"))
-    return var, {dim: index}
+    a = ds.attrs
+    names = a["channels"].split()
+    scalar = [n for n in names if ds[n].ndim == 2]
+    along = [n for n in names if ds[n].ndim == 3]
+    what = ("rigid flapping blade" if a["model"] == "flapping"
+            else f"{a['elements']} elements")
+    regime = ("hover" if a["regime"] == "hover"
+              else f"forward flight mu = {a['advance_ratio']:g}")
+    source = f"{a['blade']}, {what}, {regime}"
+    notes = ["simulated: all records; std. error of the simulated RMS from the record length "
+             "and its PSD; exact: periodic Lyapunov of the exact discretisation"]
+    rows = [[label, *(float(ds[f"{n}{suffix}"]) for n in scalar)]
+            for label, suffix in (("simulated RMS", "_rms"),
+                                  ("standard error", "_rms_standard_error"),
+                                  ("exact RMS", "_exact_rms"))]
+    emit_table(Table(
+        "time_series_rms", f"{source}: RMS of the channels",
+        [Column("statistic", "-"),
+         *(Column(n.replace("_", " "), ds[n].attrs["units"], ".5g") for n in scalar)],
+        rows, notes), out)
+    if not along:
+        return
+    dim = ds[along[0]].dims[-1]
+    columns = [Column("joint radius", "m", ".4g")]
+    for n in along:
+        unit = ds[n].attrs["units"]
+        label = {"bending_moment": "moment", "gust_velocity": "gust"}.get(n, n)
+        columns += [Column(f"RMS {label}", unit, ".5g"), Column("std. error", unit, ".3g"),
+                    Column("exact", unit, ".5g")]
+    rows = [[float(ds[dim][j]), *(float(ds[f"{n}{s}"][j]) for n in along
+                                  for s in ("_rms", "_rms_standard_error", "_exact_rms"))]
+            for j in range(ds.sizes[dim])]
+    emit_table(Table("time_series_rms_stations", f"{source}: RMS along the blade (simulated, "
+                     "std. error, exact)", columns, rows), out)
