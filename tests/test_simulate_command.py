@@ -20,7 +20,6 @@ independent records.
 
 from __future__ import annotations
 
-import cf_units
 import numpy as np
 import pandas as pd
 import pytest
@@ -31,6 +30,7 @@ from rotorrandom.cli import main
 from rotorrandom.estimation import psd as welch_psd
 from rotorrandom.response import bending_response
 from rotorrandom.studies.bending import bending_study, read_blade_case
+from test_outputs import _parses  # UDUNITS-2 parses the unit (cf_units)
 
 ELEMENTS = 4
 #: hover must-show: 4 records of 400 revolutions (108 s each at 23.1 rad/s)
@@ -152,14 +152,6 @@ def test_hover_variance_agrees_with_the_lyapunov_rms(hover):
     joint = int(np.argmin(np.abs(study["joint"].values - float(ds["station"][2]))))
     np.testing.assert_allclose(float(ds["stress_exact_rms"][2]),
                                float(study["lyapunov_rms_stress"][joint]), rtol=1e-8)
-
-
-def _parses(unit: str) -> bool:
-    try:
-        cf_units.Unit(unit)
-    except ValueError:
-        return False
-    return True
 
 
 def test_units_on_every_variable_column_and_out_line(hover):

@@ -571,9 +571,14 @@ def channel_columns(ds: xr.Dataset, realization: int = 0) -> list[tuple[str, str
     return columns
 
 
-def _table(ds: xr.Dataset) -> tuple[list[tuple[str, str, np.ndarray]], np.ndarray]:
+def _write_table(ds: xr.Dataset, path: str | Path, delimiter: str, header) -> Path:
+    """Realisation 0's columns as text, ``DIGITS`` significant digits, atomically."""
     columns = channel_columns(ds)
-    return columns, np.column_stack([c[2] for c in columns])
+    values = np.column_stack([c[2] for c in columns])
+    with atomic_path(path) as tmp:
+        np.savetxt(tmp, values, delimiter=delimiter, header=header(columns), comments="",
+                   fmt=f"%.{DIGITS}g")
+    return Path(path)
 
 
 def write_csv(ds: xr.Dataset, path: str | Path) -> Path:
@@ -589,11 +594,8 @@ def write_csv(ds: xr.Dataset, path: str | Path) -> Path:
     -------
     pathlib.Path
     """
-    columns, values = _table(ds)
-    header = ",".join(f"{name} [{unit}]" for name, unit, _ in columns)
-    with atomic_path(path) as tmp:
-        np.savetxt(tmp, values, delimiter=",", header=header, comments="", fmt=f"%.{DIGITS}g")
-    return Path(path)
+    return _write_table(ds, path, ",", lambda columns: ",".join(
+        f"{name} [{unit}]" for name, unit, _ in columns))
 
 
 def openfast_unit(unit: str) -> str:
@@ -629,10 +631,6 @@ def write_openfast(ds: xr.Dataset, path: str | Path) -> Path:
     -------
     pathlib.Path
     """
-    columns, values = _table(ds)
-    names = "\t".join(name for name, _, _ in columns)
-    units = "\t".join(f"({openfast_unit(unit)})" for _, unit, _ in columns)
-    with atomic_path(path) as tmp:
-        np.savetxt(tmp, values, delimiter="\t", header=f"{names}\n{units}", comments="",
-                   fmt=f"%.{DIGITS}g")
-    return Path(path)
+    return _write_table(ds, path, "\t", lambda columns: "\t".join(
+        name for name, _, _ in columns) + "\n" + "\t".join(
+        f"({openfast_unit(unit)})" for _, unit, _ in columns))
