@@ -97,7 +97,7 @@ def test_hover_psd_from_the_files_is_the_exact_psd_within_sampling_error(hover):
     dt = float(ds["time"][1] - ds["time"][0])
     resolution = omega_rotor / 16  # 16-revolution segments
     moment = ds["root_moment"].values  # (realization, time)
-    station = 2  # a stress station mid-blade
+    station = 1  # a stress station mid-blade (r = 4.42 m of the joints 2.36, 4.42, 6.47 m)
     stress = ds["stress"].isel(station=station).values
     est_m = welch_psd(moment, 1 / dt, resolution=resolution, confidence=0.99,
                       quantity_unit="N m")
@@ -138,7 +138,7 @@ def test_hover_variance_agrees_with_the_lyapunov_rms(hover):
     omega = study["omega"].values
     records, duration = ds.sizes["realization"], float(ds["time"][-1] + ds["time"][1])
     for name, var, j in (("moment", ds["root_moment"], None),
-                         ("stress", ds["stress"], 2)):
+                         ("stress", ds["stress"], 1)):
         values = var.values if j is None else var.isel(station=j).values
         radius = float(var.attrs["radius_m"]) if j is None else float(ds["station"][j])
         joint = int(np.argmin(np.abs(study["joint"].values - radius)))
@@ -149,9 +149,11 @@ def test_hover_variance_agrees_with_the_lyapunov_rms(hover):
         assert abs(simulated - exact_var) <= 4 * se, (name, simulated, exact_var, se)
         assert se < 0.05 * exact_var  # the check has teeth: 4 se < 20 %
     # the command's own exact RMS is the bending study's Lyapunov RMS (discretisation exact)
-    joint = int(np.argmin(np.abs(study["joint"].values - float(ds["station"][2]))))
-    np.testing.assert_allclose(float(ds["stress_exact_rms"][2]),
-                               float(study["lyapunov_rms_stress"][joint]), rtol=1e-8)
+    joints = [int(np.argmin(np.abs(study["joint"].values - r))) for r in ds["station"].values]
+    np.testing.assert_allclose(ds["stress_exact_rms"].values,
+                               study["lyapunov_rms_stress"].values[joints], rtol=1e-8)
+    np.testing.assert_allclose(ds["bending_moment_exact_rms"].values,
+                               study["lyapunov_rms_moment"].values[joints], rtol=1e-8)
 
 
 def test_units_on_every_variable_column_and_out_line(hover):
