@@ -43,12 +43,17 @@ HOVER = ["--elements", str(ELEMENTS), "--revolutions", "400", "--realizations", 
 NARROW_BAND = "\n[bending]\nomega_max_per_rev = 4.0\n"
 
 
-def _narrow_case(tmp_path) -> str:
+def _case_with(tmp_path, tables: str) -> str:
+    """The articulated case with ``tables`` appended, as a file."""
     from rotorrandom.cases.base import resolve_case
 
-    path = tmp_path / "narrow.toml"
-    path.write_text(resolve_case("articulated").read_text() + NARROW_BAND)
+    path = tmp_path / f"case{abs(hash(tables))}.toml"
+    path.write_text(resolve_case("articulated").read_text() + "\n" + tables)
     return str(path)
+
+
+def _narrow_case(tmp_path) -> str:
+    return _case_with(tmp_path, NARROW_BAND)
 
 
 def _run(args: list[str]) -> tuple[int, str]:
@@ -148,6 +153,12 @@ def test_hover_variance_agrees_with_the_lyapunov_rms(hover):
         simulated = float(np.mean(values**2))
         assert abs(simulated - exact_var) <= 4 * se, (name, simulated, exact_var, se)
         assert se < 0.05 * exact_var  # the check has teeth: 4 se < 20 %
+        # the command's standard error of the RMS (one Lyapunov equation of the squared
+        # correlation) is this one (Parseval, quadrature of the spectrum on 600 points to
+        # 12/rev: 1 % covers the grid and the tail)
+        stored = ds[f"{'root_moment' if j is None else name}_rms_standard_error"]
+        stored = float(stored if j is None else stored[j])
+        np.testing.assert_allclose(stored, se / (2 * np.sqrt(exact_var)), rtol=1e-2)
     # the command's own exact RMS is the bending study's Lyapunov RMS (discretisation exact)
     joints = [int(np.argmin(np.abs(study["joint"].values - r))) for r in ds["station"].values]
     np.testing.assert_allclose(ds["stress_exact_rms"].values,
@@ -263,9 +274,13 @@ def test_flapping_rms_agrees_with_the_periodic_covariance(tmp_path):
         (["articulated", "--advance-ratio", "-1"], "advance_ratio = -1"),
         (["hingeless", "--model", "flapping"], "model = 'flapping'"),
         (["no-such-case"], "no-such-case"),
+        (["{vk}"], "allowed are spectrum 'first-order' or 'dryden'"),
+        (["{vk}", "--advance-ratio", "0.2"], "allowed are spectrum 'first-order' or 'dryden'"),
     ],
 )
 def test_bad_inputs_give_one_line_errors(tmp_path, args, needle):
+    vk = _case_with(tmp_path, '[gust]\nspectrum = "von-karman"\n')
+    args = [a.format(vk=vk) for a in args]
     code, text = _run([*args, "--out", str(tmp_path / "x"), "--elements", "4"])
     assert code == 1, text
     lines = text.strip().splitlines()
@@ -273,6 +288,29 @@ def test_bad_inputs_give_one_line_errors(tmp_path, args, needle):
     assert lines[0].startswith("Error:"), text
     assert needle in lines[0], text
     assert not (tmp_path / "x").exists()
+
+
+def test_spanwise_gust_and_dryden_gust(tmp_path):
+    """An exponentially correlated gust is recorded at every element midpoint, each of
+    variance sigma^2 (the coherence is 1 on its diagonal); a Dryden gust's exact RMS is
+    its sigma. Closed forms: exact to the discrete Lyapunov solution's rounding."""
+    case = _case_with(tmp_path, '[gust]\ncorrelation = "exponential"\nspanwise_scale = 3.0\n')
+    code, text = _run([case, "--out", str(tmp_path / "e"), "--elements", "4",
+                       "--revolutions", "4"])
+    assert code == 0, text
+    ds = xr.open_dataset(tmp_path / "e" / "time_series.nc", engine="h5netcdf").load()
+    assert ds["gust_velocity"].dims == ("realization", "time", "element")
+    assert ds["element"].attrs["units"] == "m"
+    np.testing.assert_allclose(ds["gust_velocity_exact_rms"].values, 1.0, rtol=1e-9)
+    header = (tmp_path / "e" / "time_series.csv").read_text().splitlines()[0]
+    assert header.count("gust_velocity_r") == 4
+    dryden = _case_with(tmp_path, '[gust]\nspectrum = "dryden"\nsigma = 1.5\n'
+                        'scale_length = 150.0\nairspeed = 20.0\n')
+    code, text = _run([dryden, "--out", str(tmp_path / "d"), "--model", "flapping",
+                       "--revolutions", "4"])
+    assert code == 0, text
+    ds = xr.open_dataset(tmp_path / "d" / "time_series.nc", engine="h5netcdf").load()
+    np.testing.assert_allclose(float(ds["gust_velocity_exact_rms"]), 1.5, rtol=1e-9)
 
 
 def test_memory_guard_names_the_inputs(tmp_path, monkeypatch):

@@ -33,11 +33,12 @@ the default is the smallest power of two that passes (:func:`needed_steps`).
 
 Exact RMS: the time average of the exact periodic (constant: Lyapunov) variance of
 the discretised system at the sampled azimuths (:func:`~rotorrandom.simulation.simulate`'s
-``exact_variance_by_azimuth``); its standard error for the simulated RMS follows
-from the record length and the time-averaged PSD: ``var(s^2) = (4 pi / T)
-integral S(omega)^2 d omega`` over all omega for one record of length T of a
-Gaussian process (Bendat & Piersol, *Random Data*, 4th ed. 2010, Section 8.2;
-for a cyclostationary record an approximation), divided by the realisations.
+``exact_variance_by_azimuth``). The standard error of the simulated RMS follows from
+the record length and the correlation of the process: ``var(s^2) = (2 / T) integral
+R(tau)^2 d tau`` over all tau for one record of length T of a stationary Gaussian
+process (Bendat & Piersol, *Random Data*, 4th ed. 2010, Section 8.2), by one
+Lyapunov equation per channel (:func:`_rms_standard_error`; for a periodic system
+with its mean coefficients, a proxy), divided by the realisations.
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ ALIAS_FOLDS = 8
 #: Steps per revolution tried for the default, smallest first.
 STEP_CHOICES = tuple(2**j for j in range(5, 13))
 
-#: Welch segment of the standard error of the simulated RMS [revolutions].
+#: Welch segment of simulate()'s own streaming PSD [revolutions] (not used here).
 SEGMENT_REVOLUTIONS = 16
 
 #: Significant digits of the text files (CSV, OpenFAST-style .out).
@@ -112,7 +113,16 @@ class Channel:
 
 
 def _gust_filter(loads: Any) -> tuple[np.ndarray, Any]:
-    G, shaping = loads.input_factor()
+    """The force factor G and the gust's shaping filter, refused when not finite."""
+    try:
+        G, shaping = loads.input_factor()
+    except InputError:
+        raise InputError(
+            f"gust: {getattr(loads, 'gust_spectrum', None)!r} with correlation "
+            f"{getattr(loads, 'correlation', None)!r}: the records need a finite rational "
+            "shaping filter of the gust; allowed are spectrum 'first-order' or 'dryden' with "
+            "correlation 'full' or 'exponential' (no turbulence field)"
+        ) from None
     if np.any(np.asarray(shaping.d) != 0):
         raise InputError(
             "gust.spectrum: its shaping filter has a feedthrough (a white part), so the "
@@ -254,18 +264,62 @@ def _with_outputs(system: PeriodicSystem, channels: list[Channel]) -> PeriodicSy
                           input_names=system.input_names)
 
 
+#: Largest condition number of the eigenvector matrix for the modal evaluation of
+#: :func:`_constant_psd` (beyond it, e.g. the Dryden filter's double pole, the
+#: resolvent is solved at each frequency).
+MODAL_CONDITION = 1e8
+
+
 def _constant_psd(system: PeriodicSystem, omega: np.ndarray) -> np.ndarray:
     """Two-sided PSDs (omega, output) per rad of azimuth of the system's mean coefficients.
 
     ``S(omega) = |C (i omega - A)^-1 B|^2 / (2 pi)`` summed over the unit white
-    inputs (E[w w^T] = delta: two-sided density 1 / (2 pi)).
+    inputs (E[w w^T] = delta: two-sided density 1 / (2 pi)); by the eigenvectors of A,
+    ``C V diag(1 / (i omega - lambda)) V^-1 B``, when they are well conditioned.
     """
     k = system.harmonics
     a, b, c = (np.real(x[k]) for x in (system.a, system.b, system.c))
-    n = a.shape[0]
-    resolvent = 1j * omega[:, None, None] * np.eye(n) - a
-    transfer = c @ np.linalg.solve(resolvent, np.broadcast_to(b, (omega.size, *b.shape)))
+    values, vectors = np.linalg.eig(a)
+    if np.linalg.cond(vectors) < MODAL_CONDITION:
+        left, right = c @ vectors, np.linalg.solve(vectors, b)
+        transfer = np.einsum("pn,wn,nm->wpm", left, 1.0 / (1j * omega[:, None] - values), right)
+    else:
+        eye = np.eye(a.shape[0])
+        transfer = np.concatenate([
+            c @ np.linalg.solve(1j * part[:, None, None] * eye - a,
+                                np.broadcast_to(b, (part.size, *b.shape)))
+            for part in np.array_split(omega, max(1, omega.size // 256))])
     return np.sum(np.abs(transfer) ** 2, axis=2) / (2 * np.pi)
+
+
+def _rms_standard_error(system: PeriodicSystem, variance: np.ndarray, duration: float,
+                        records: int) -> np.ndarray:
+    """Sampling standard error of the RMS of records of length ``duration`` (azimuth).
+
+    For a stationary Gaussian record, ``var(s^2) = (2 / T) integral R(tau)^2 d tau``
+    over all tau (Bendat & Piersol 2010, Section 8.2), and with ``R(tau) = c e^{A tau}
+    P c^T``, ``integral_0^inf R^2 d tau = c X c^T``, ``A X + X A^T + P c^T c P = 0``
+    (one Lyapunov equation per output; P the stationary covariance). Evaluated with
+    the system's mean coefficients (exact for the constant hover system, a proxy for a
+    periodic one) as a relative error, applied to ``variance``; divided by the records.
+    ``se(s) = se(s^2) / (2 s)``.
+    """
+    import scipy.linalg
+
+    k = system.harmonics
+    a, b, c = (np.real(x[k]) for x in (system.a, system.b, system.c))
+    p = scipy.linalg.solve_continuous_lyapunov(a, -b @ b.T)
+    p = 0.5 * (p + p.T)
+    relative = np.zeros(c.shape[0])
+    for i, row in enumerate(c):
+        pc = p @ row
+        mean_square = float(row @ pc)
+        if mean_square <= 0:
+            continue
+        x = scipy.linalg.solve_continuous_lyapunov(a, -np.outer(pc, pc))
+        relative[i] = math.sqrt(max(4.0 * float(row @ x @ row) / duration / records, 0.0)) / (
+            mean_square)
+    return 0.5 * relative * np.sqrt(np.clip(variance, 0.0, None))
 
 
 def alias_error(system: PeriodicSystem, steps_per_rev: int, band: float) -> float:
@@ -409,11 +463,12 @@ def time_series_study(
     gust = built.gust_spectrum
     attrs: dict[str, Any] = {}
     if kind == "flapping" or mu is not None:
-        if not hasattr(gust, "shaping_filter") or schema.gust.correlation != "full":
+        if not getattr(gust, "is_rational", False) or schema.gust.correlation != "full":
+            # (von Karman's shaping filter is a fit: the records would not be exact)
             raise InputError(
                 f"gust: {schema.gust.spectrum!r} with correlation {schema.gust.correlation!r}; "
-                "forward flight and flapping take a rational gust (first-order or dryden) "
-                "uniform over the span, correlation 'full'"
+                "forward flight and flapping take a rational gust uniform over the span: "
+                "allowed are spectrum 'first-order' or 'dryden' with correlation 'full'"
             )
         if getattr(gust, "quantity_unit", None) not in ("m/s", "m s-1"):
             gust = ScaledSpectrum(gust, 1.0, quantity_unit="m/s")  # [gust] sigma is in m/s
@@ -465,14 +520,8 @@ def time_series_study(
                    segment_revolutions=min(SEGMENT_REVOLUTIONS, revolutions))
     record = np.asarray(sim["record"].values)  # (realization, time, output)
     exact_var = np.asarray(sim["exact_variance_by_azimuth"].values).mean(axis=0)
-    psd = np.asarray(sim["psd"].values)  # (omega, output), two-sided per rev
-    d_omega = 1.0 / min(SEGMENT_REVOLUTIONS, revolutions)
-    duration = 2 * np.pi * revolutions  # azimuth
-    var_of_var = 4 * np.pi / duration * np.sum(psd**2, axis=0) * d_omega / realizations
     simulated_var = np.mean(record**2, axis=(0, 1))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rms_se = np.where(simulated_var > 0, np.sqrt(var_of_var) / (2 * np.sqrt(simulated_var)),
-                          0.0)
+    rms_se = _rms_standard_error(system, exact_var, 2 * np.pi * revolutions, realizations)
 
     omega = float(blade_model.rotor_speed)
     psi = np.arange(samples) * 2 * np.pi / steps_per_rev
@@ -507,7 +556,7 @@ def time_series_study(
                                    "all records"})
         data[f"{ch.name}_rms_standard_error"] = (one, rms_se[pick], {
             **base, "long_name": "sampling standard error of the simulated RMS (record "
-            "length and PSD, Bendat & Piersol 2010 Section 8.2)"})
+            "length and correlation, Bendat & Piersol 2010 Section 8.2)"})
         data[f"{ch.name}_exact_rms"] = (one, np.sqrt(np.clip(exact_var[pick], 0, None)), {
             **base, "long_name": "exact RMS (periodic Lyapunov of the exact discretisation, "
             "time average at the sampled azimuths)"})
