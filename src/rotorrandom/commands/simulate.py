@@ -99,7 +99,8 @@ def _rms_tables(ds, out: Path) -> None:
               else f"forward flight mu = {a['advance_ratio']:g}")
     source = f"{a['blade']}, {what}, {regime}"
     notes = ["simulated: all records; std. error of the simulated RMS from the record length "
-             "and the correlation (mean coefficients in forward flight); exact: periodic Lyapunov of the exact discretisation"]
+             "and the correlation (mean coefficients in forward flight)",
+             "exact: periodic Lyapunov of the exact discretisation"]
     rows = [[label, *(float(ds[f"{n}{suffix}"]) for n in scalar)]
             for label, suffix in (("simulated RMS", "_rms"),
                                   ("standard error", "_rms_standard_error"),
