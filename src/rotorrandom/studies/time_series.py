@@ -345,13 +345,18 @@ def alias_error(system: PeriodicSystem, steps_per_rev: int, band: float) -> floa
     -------
     float
     """
+    return next(_alias_errors(system, [steps_per_rev], band))
+
+
+def _alias_errors(system: PeriodicSystem, steps: list[int], band: float):
+    """:func:`alias_error` for each of ``steps`` in turn (the direct spectrum once)."""
     omega = np.linspace(0.0, band, math.ceil(32 * band) + 1)[1:]  # a rate has S(0) = 0
-    direct = _constant_psd(system, omega)
-    folds = [k for k in range(-ALIAS_FOLDS, ALIAS_FOLDS + 1) if k != 0]
-    shifted = np.abs(omega[None, :] + steps_per_rev * np.asarray(folds)[:, None]).ravel()
-    folded = _constant_psd(system, shifted).reshape(len(folds), omega.size, -1).sum(axis=0)
-    tiny = np.finfo(float).tiny
-    return float(np.max(folded / np.maximum(direct, tiny)))
+    direct = np.maximum(_constant_psd(system, omega), np.finfo(float).tiny)
+    folds = np.asarray([k for k in range(-ALIAS_FOLDS, ALIAS_FOLDS + 1) if k != 0])
+    for n in steps:
+        shifted = np.abs(omega[None, :] + n * folds[:, None]).ravel()
+        folded = _constant_psd(system, shifted).reshape(folds.size, omega.size, -1).sum(axis=0)
+        yield float(np.max(folded / direct))
 
 
 def needed_steps(system: PeriodicSystem, band: float) -> int:
@@ -369,8 +374,9 @@ def needed_steps(system: PeriodicSystem, band: float) -> int:
     int
         The last choice when none passes.
     """
-    for steps in STEP_CHOICES:
-        if steps / 2 > band and alias_error(system, steps, band) <= ALIAS_TOLERANCE:
+    candidates = [n for n in STEP_CHOICES if n / 2 > band]
+    for steps, error in zip(candidates, _alias_errors(system, candidates, band), strict=False):
+        if error <= ALIAS_TOLERANCE:
             return steps
     return STEP_CHOICES[-1]
 
@@ -496,6 +502,13 @@ def time_series_study(
     band = float(schema.bending.omega_max_per_rev)
     if steps_per_rev is None:
         steps_per_rev = needed_steps(system, band)
+        error = alias_error(system, steps_per_rev, band)
+        if error > ALIAS_TOLERANCE:
+            raise InputError(
+                f"bending.omega_max_per_rev = {band:g}: even {steps_per_rev} samples per rev "
+                f"alias the records' spectra by {error:.3g} (relative) in this band; allowed "
+                f"is a band whose aliasing at {steps_per_rev} is <= {ALIAS_TOLERANCE:g}"
+            )
     else:
         error = alias_error(system, steps_per_rev, band) if steps_per_rev / 2 > band else np.inf
         if error > ALIAS_TOLERANCE:
@@ -572,7 +585,7 @@ def time_series_study(
         "tip_radius": float(blade_model.edges[-1]),
         "steps_per_rev": int(steps_per_rev),
         "alias_free_band_per_rev": band,
-        "alias_error": alias_error(system, steps_per_rev, band),
+        "alias_error": error,
         "revolutions": int(revolutions),
         "realizations": int(realizations),
         "time_step": 2 * np.pi / steps_per_rev / omega,
