@@ -4,7 +4,7 @@ A case file is one of:
 
 - a **blade case** (``[blade]``, optional ``[gust]``, ``[bending]``,
   ``[approximations]``, ``[fatigue]``), taken by ``rotorrandom modes``, ``bending``,
-  ``approximations`` and ``fatigue``;
+  ``approximations``, ``fatigue`` and ``simulate``;
 - a **rig case** (``[rotor]``, ``[turbulence]``, ``[probes]``, ``[noise]``,
   ``[instrumentation]``, ``[record]``, every table optional), taken by
   ``rotorrandom rig`` and ``analyze --case``;
@@ -89,7 +89,7 @@ CASE_KINDS: dict[str, CaseKind] = {
         "blade",
         "rotorrandom.cases.bending:BladeCaseFile",
         ("blade",),
-        ("modes", "bending", "approximations", "fatigue"),
+        ("modes", "bending", "approximations", "fatigue", "simulate"),
         ("articulated", "hingeless"),
     ),
     "rig": CaseKind(
