@@ -123,13 +123,18 @@ def _gust_filter(loads: Any) -> tuple[np.ndarray, Any]:
             "shaping filter of the gust; allowed are spectrum 'first-order' or 'dryden' with "
             "correlation 'full' or 'exponential' (no turbulence field)"
         ) from None
+    return np.asarray(G, dtype=float), _strictly_proper(shaping)
+
+
+def _strictly_proper(shaping: Any) -> Any:
+    """``shaping`` itself; refused when it has a feedthrough (a white part: no variance)."""
     if np.any(np.asarray(shaping.d) != 0):
         raise InputError(
             "gust.spectrum: its shaping filter has a feedthrough (a white part), so the "
             "sampled gust has no finite variance; allowed are the first-order and dryden "
             "gusts"
         )
-    return np.asarray(G, dtype=float), shaping
+    return shaping
 
 
 def _hover_bending(model: Any, loads: Any) -> tuple[PeriodicSystem, list[Channel]]:
@@ -208,10 +213,7 @@ def _forward_flight_bending(model: Any, gust: Any, settings: dict) -> tuple[Peri
     m = model.elements
     spectrum = (gust.to_azimuth(omega) if settings["input"] == "gust"
                 else angle_of_attack_spectrum(gust, omega, radius))
-    shaping = spectrum.shaping_filter()
-    if np.any(np.asarray(shaping.d) != 0):
-        raise InputError("gust.spectrum: its shaping filter has a feedthrough (a white part); "
-                         "allowed are the first-order and dryden gusts")
+    shaping = _strictly_proper(spectrum.shaping_filter())
     driven = blade.series([shaping])
     n = driven.n_states
     y = np.zeros((m, n))
@@ -237,7 +239,7 @@ def _flapping(model: Any, gust: Any, mu: float) -> tuple[PeriodicSystem, list[Ch
     gamma = lock_number(model)
     omega, radius = float(model.rotor_speed), float(model.edges[-1])
     equation = FlappingEquation.from_rotor(gamma, mu, theory="report")
-    shaping = angle_of_attack_spectrum(gust, omega, radius).shaping_filter()
+    shaping = _strictly_proper(angle_of_attack_spectrum(gust, omega, radius).shaping_filter())
     driven = equation.to_periodic_system().series([shaping])
     n = driven.n_states
     alpha = np.zeros((1, n))
