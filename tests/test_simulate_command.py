@@ -154,11 +154,11 @@ def test_hover_variance_agrees_with_the_lyapunov_rms(hover):
         assert abs(simulated - exact_var) <= 4 * se, (name, simulated, exact_var, se)
         assert se < 0.05 * exact_var  # the check has teeth: 4 se < 20 %
         # the command's standard error of the RMS (one Lyapunov equation of the squared
-        # correlation) is this one (Parseval, quadrature of the spectrum on 600 points to
-        # 12/rev: 1 % covers the grid and the tail)
+        # correlation) is this one (Parseval; the trapezoid of S^2 on the study's 600
+        # points to 12/rev, measured 3e-8 and 7e-8 from it: 1e-6 covers grid and tail)
         stored = ds[f"{'root_moment' if j is None else name}_rms_standard_error"]
         stored = float(stored if j is None else stored[j])
-        np.testing.assert_allclose(stored, se / (2 * np.sqrt(exact_var)), rtol=1e-2)
+        np.testing.assert_allclose(stored, se / (2 * np.sqrt(exact_var)), rtol=1e-6)
     # the command's own exact RMS is the bending study's Lyapunov RMS (discretisation exact)
     joints = [int(np.argmin(np.abs(study["joint"].values - r))) for r in ds["station"].values]
     np.testing.assert_allclose(ds["stress_exact_rms"].values,
