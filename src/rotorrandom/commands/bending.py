@@ -90,7 +90,8 @@ def command(
                 "--advance-ratio or a [flight] table"
             )
     if flight:
-        _forward_flight(case, out, elements, advance_ratio, theory, reverse_flow, input_kind)
+        _forward_flight(case, out, elements, advance_ratio, theory, reverse_flow, input_kind,
+                        psd_convention)
         return
     import numpy as np
 
@@ -150,11 +151,17 @@ def _forward_flight(
     theory: str | None,
     reverse_flow: bool | None,
     input_kind: str | None,
+    psd_convention: str,
 ) -> None:
     """The forward-flight branch: one study, a table, figures and the NetCDF file."""
+    import numpy as np
+
     from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands.output import Column, Table, emit_table, rate_columns
     from rotorrandom.plotting import forward_flight as plots
+    from rotorrandom.plotting.labels import figure_title
     from rotorrandom.results import save_dataset, save_figure
+    from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.forward_flight import forward_flight_study
 
     with user_errors():
@@ -162,38 +169,40 @@ def _forward_flight(
             case, advance_ratio, elements=elements, theory=theory, reverse_flow=reverse_flow,
             input=input_kind,
         )
+        study = apply_psd_convention(study, psd_convention)
     attrs = study.attrs
     flow = "with reverse flow" if attrs["reverse_flow"] else "without reverse flow"
-    click.echo(
-        f"{attrs['blade']}: {attrs['elements']} elements in forward flight, mu = "
-        f"{attrs['advance_ratio']:g}, {attrs['theory']} theory {flow}, {attrs['input']} input "
-        f"(gust {attrs['gust_spectrum']} sigma = {attrs['gust_sigma']:g} m/s, fully correlated)"
-    )
     truncation = (
         f"truncated to a relative L2 error {attrs['harmonic_tolerance']:g}"
         if attrs["coefficients"] == "truncated" else "exact, a finite Fourier series"
     )
-    click.echo(
-        f"coefficients: {attrs['coefficient_harmonics']} harmonics ({truncation}); covariance: "
-        f"{attrs['covariance_harmonics']} harmonics; PSDs: {attrs['psd_modes']} modes, "
-        f"{attrs['psd_harmonics']} harmonics"
-    )
     second = "stress" if "rms_stress" in study else "moment"
-    unit = "Pa" if second == "stress" else "N m"
-    click.echo(
-        f"{'radius [m]':>10} {'RMS defl [m]':>13} {'joint [m]':>10} {'RMS moment [N m]':>17} "
-        f"{'min..max over azimuth [N m]':>28} {f'RMS {second} [{unit}]':>17} "
-        f"{'zero-cross [1/s]':>17}"
-    )
+    unit = study[f"rms_{second}"].attrs.get("units", "1")
+    moment_unit = study["rms_moment"].attrs.get("units", "1")
+    per_rev = 2.0 * np.pi / float(attrs["rotor_speed"])
     by_az = study.rms_moment_by_azimuth
     low, high = by_az.min("azimuth").values, by_az.max("azimuth").values
-    for j in range(study.sizes["station"]):
-        click.echo(
-            f"{float(study.station[j]):10.3f} {float(study.rms_deflection[j]):13.5g} "
-            f"{float(study.joint[j]):10.3f} {float(study.rms_moment[j]):17.5g} "
-            f"{f'{low[j]:.5g}..{high[j]:.5g}':>28} {float(study[f'rms_{second}'][j]):17.5g} "
-            f"{float(study.zero_crossing_rate_moment[j]):17.4g}"
-        )
+    zero = study.zero_crossing_rate_moment.values
+    emit_table(Table(
+        "forward_flight_rms",
+        figure_title(
+            f"Bending in forward flight: {attrs['elements']} elements, mu = "
+            f"{attrs['advance_ratio']:g}, {attrs['theory']} theory {flow}, {attrs['input']} "
+            "input; RMS over the revolution", study),
+        [Column("station radius", "m", ".3f"), Column("RMS deflection", "m", ".5g"),
+         Column("joint radius", "m", ".3f"), Column("RMS moment", moment_unit, ".5g"),
+         Column("least RMS moment over azimuth", moment_unit, ".5g"),
+         Column("largest RMS moment over azimuth", moment_unit, ".5g"),
+         Column(f"RMS {second}", unit, ".5g"),
+         *rate_columns("moment zero up-crossings")],
+        [(float(study.station[j]), float(study.rms_deflection[j]), float(study.joint[j]),
+          float(study.rms_moment[j]), low[j], high[j], float(study[f"rms_{second}"][j]),
+          zero[j], zero[j] * per_rev) for j in range(study.sizes["station"])],
+        [f"coefficients: {attrs['coefficient_harmonics']} harmonics ({truncation}); "
+         f"covariance: {attrs['covariance_harmonics']} harmonics; PSDs: {attrs['psd_modes']} "
+         f"modes, {attrs['psd_harmonics']} harmonics; crossing rates: time averages of the "
+         "cyclostationary Rice rate (per rev = per s x 2 pi / Omega)"],
+    ), out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(study, out / "forward_flight.nc")
     figures = {

@@ -6,15 +6,24 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import (
+    add_per_rev_axis,
+    figure_title,
+    frequency_axis,
+    limit_decades,
+    psd_label,
+)
+
 __all__ = ["crossing_rates", "psd_at_joints", "rms_against_azimuth", "rms_along_blade", "rms_disk"]
 
 
-def _title(result: xr.Dataset) -> str:
+def _title(result: xr.Dataset, what: str) -> str:
+    """``what`` in forward flight (theory, reverse flow, input), the case, blade and gust."""
     attrs = result.attrs
     flow = "reverse flow" if attrs.get("reverse_flow") else "no reverse flow"
     theory = "strip theory" if attrs.get("theory") == "strip" else "eq. 3.1.1 aerodynamics"
-    return (f"blade in forward flight, mu = {attrs.get('advance_ratio', 0):g}: {theory}, "
-            f"{flow}, {attrs.get('input', 'gust')} input")
+    return (figure_title(f"{what} in forward flight", result)
+            + f"\n{theory}, {flow}, {attrs.get('input', 'gust')} input")
 
 
 def _second(result: xr.Dataset) -> str:
@@ -70,8 +79,8 @@ def rms_disk(result: xr.Dataset) -> Figure:
         note = ""
     bar = fig.colorbar(mesh, ax=ax, pad=0.1, shrink=0.8)
     bar.set_label(f"RMS bending moment [{rms.attrs.get('units', '')}]")
-    ax.set_title(_title(result) + "\nradius [m] from the rotor axis, azimuth [deg]" + note,
-                 fontsize=9)
+    fig.suptitle(_title(result, "RMS bending moment over the disk"), fontsize=9)
+    ax.set_title("radius [m] from the rotor axis, azimuth [deg]" + note, fontsize=8)
     return fig
 
 
@@ -107,7 +116,7 @@ def rms_along_blade(result: xr.Dataset) -> Figure:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("radius [m]")
-    axes[0].set_title(_title(result), fontsize=9)
+    axes[0].set_title(_title(result, "RMS along the blade"), fontsize=9)
     return fig
 
 
@@ -140,19 +149,26 @@ def rms_against_azimuth(result: xr.Dataset, joints: int = 4) -> Figure:
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(_title(result), fontsize=9)
+    ax.set_title(_title(result, "RMS bending moment against azimuth"), fontsize=9)
     return fig
 
 
 def psd_at_joints(result: xr.Dataset, radii: list[float] | None = None) -> Figure:
-    """Time-averaged two-sided PSDs (harmonic transfer) of deflection and moment.
+    """Time-averaged PSDs (harmonic transfer) of deflection and moment (or stress).
+
+    Drawn in the result's PSD convention (two-sided per rad/s, or one-sided per Hz
+    after :func:`rotorrandom.spectra.conventions.apply_psd_convention`), against its
+    own frequency axis, with a per-rev axis on top. The default joints carry a
+    moment (the hinge of an articulated blade carries none, and its zero spectrum
+    would stretch the log axis); the log axes show 8 decades below the top.
 
     Parameters
     ----------
     result : xarray.Dataset
         From :func:`rotorrandom.studies.forward_flight.forward_flight_study`.
     radii : list of float, optional
-        Radii [m] (nearest station / joint); default root, middle and outermost.
+        Radii [m] (nearest station / joint); default root, middle and outermost of
+        the joints that carry a moment.
 
     Returns
     -------
@@ -163,22 +179,28 @@ def psd_at_joints(result: xr.Dataset, radii: list[float] | None = None) -> Figur
     if radii is None:
         carrying = joint[result["rms_moment"].values > 0]
         radii = [carrying[0], carrying[carrying.size // 2], carrying[-1]]
-    fig = Figure(figsize=(8, 6.5), layout="constrained")
+    second = _second(result)
+    fig = Figure(figsize=(8, 7), layout="constrained")
     ax_y, ax_m = fig.subplots(2, 1, sharex=True)
-    x = result["omega"].values / rotor_speed
+    _, x, xlabel = frequency_axis(result["deflection_psd"])
     for r in radii:
         dy = result["deflection_psd"].sel(station=r, method="nearest")
-        ax_y.semilogy(x, dy, label=f"station {float(dy.station):.3g} m")
-        dm = result["moment_psd"].sel(joint=r, method="nearest")
-        ax_m.semilogy(x, dm, label=f"joint {float(dm.joint):.3g} m")
-    ax_y.set_ylabel("deflection PSD [m^2/(rad/s)]")
-    ax_m.set_ylabel("moment PSD [(N m)^2/(rad/s)]")
-    ax_m.set_xlabel("omega / Omega [per rev]")
+        ax_y.semilogy(x, dy, label=f"station r = {float(dy.station):.3g} m")
+        dm = result[f"{second}_psd"].sel(joint=r, method="nearest")
+        label = f"joint r = {float(dm.joint):.3g} m"
+        if float(np.max(np.abs(dm))) > 0:
+            ax_m.semilogy(x, dm, label=label)
+        else:
+            ax_m.plot([], [], " ", label=f"{label}: zero (hinge), not drawn")
+    ax_y.set_ylabel(psd_label(result["deflection_psd"], "deflection").replace(" [", "\n["))
+    ax_m.set_ylabel(psd_label(result[f"{second}_psd"], second).replace(" [", "\n["))
+    ax_m.set_xlabel(xlabel)
+    add_per_rev_axis(ax_y, result["deflection_psd"], rotor_speed)
     for ax in (ax_y, ax_m):
+        limit_decades(ax, 8.0)
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3, which="both")
-    ax_y.set_title(_title(result) + "\ntime-averaged, two-sided (harmonic transfer)",
-                   fontsize=9)
+    fig.suptitle(_title(result, "Time-averaged spectra (harmonic transfer)"), fontsize=9)
     return fig
 
 
@@ -208,7 +230,10 @@ def crossing_rates(result: xr.Dataset) -> Figure:
     ax.set_xticks(np.arange(0, 361, 45))
     ax.set_xlabel("azimuth psi [deg] (dotted: time average)")
     ax.set_ylabel("zero up-crossings of the moment [1/s]")
+    k = 2 * np.pi / float(result.attrs["rotor_speed"])  # per s -> per rev
+    right = ax.secondary_yaxis("right", functions=(lambda v: v * k, lambda p: p / k))
+    right.set_ylabel("[per rev]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(_title(result), fontsize=9)
+    ax.set_title(_title(result, "Moment zero up-crossing rate"), fontsize=9)
     return fig
