@@ -25,7 +25,9 @@ def command(case: str, out: Path, elements: int | None, modes: int | None,
             max_speed_ratio: float | None, speeds: int | None) -> None:
     """Modes of the blade in CASE (a TOML file; default: the packaged articulated case)."""
     from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.plotting import modes as plots
+    from rotorrandom.plotting.labels import figure_title
     from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.studies.modes import modes_study
 
@@ -34,17 +36,25 @@ def command(case: str, out: Path, elements: int | None, modes: int | None,
         study = modes_study(case, elements, **{k: v for k, v in given.items() if v is not None})
     attrs = study.attrs
     unit = attrs["frequency_unit"]
-    click.echo(f"{attrs['blade']}: {attrs['root']} root, R = {attrs['tip_radius']:g}, hub "
-               f"radius {attrs['hub_radius']:g}, Omega = {attrs['rotor_speed']:g} {unit}, "
-               f"{attrs['elements']} rigid elements")
+    length = study["station"].attrs.get("units", "m")
+    length = "R" if length == "1" else length  # a nondimensional blade: radius / R
+    title = figure_title(
+        f"Modes of {attrs['blade']}: {attrs['root']} root, R = {attrs['tip_radius']:g} "
+        f"{length}, hub radius {attrs['hub_radius']:g} {length}, Omega = "
+        f"{attrs['rotor_speed']:g} {unit}, {attrs['elements']} rigid elements")
     hz = "Hz" if unit == "rad/s" else "omega/2pi"
-    click.echo(f"{'mode':>4} {'omega [' + unit + ']':>16} {'f [' + hz + ']':>12} "
-               f"{'per rev':>9} {'damping ratio':>14}")
-    for mode in study["mode"].values:
-        row = study.sel(mode=mode)
-        click.echo(f"{mode:>4d} {float(row['natural_frequency']):16.5g} "
-                   f"{float(row['frequency_hz']):12.5g} {float(row['frequency_per_rev']):9.4f} "
-                   f"{float(row['damping_ratio']):14.4f}")
+    emit_table(Table(
+        "modes", title,
+        [Column("mode", "1", "g"), Column("natural frequency", unit, ".5g"),
+         Column("natural frequency", hz, ".5g"), Column("frequency ratio", "per rev", ".4f"),
+         Column("damping ratio", "1", ".4f")],
+        [(int(mode), float(row["natural_frequency"]), float(row["frequency_hz"]),
+          float(row["frequency_per_rev"]), float(row["damping_ratio"]))
+         for mode, row in ((m, study.sel(mode=m)) for m in study["mode"].values)],
+        ["natural frequencies: real normal modes of the rotating blade, undamped (Section "
+         "4.3); damping ratio: complex modes with the aerodynamic damping (Section 4.4), "
+         "zeta = -Re lambda / |lambda|"],
+    ), out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(study, out / "modes.nc")
     save_figure(plots.mode_shapes(study), out / "mode_shapes.png")

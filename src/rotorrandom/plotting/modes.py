@@ -6,6 +6,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import figure_title
+
 __all__ = ["fan_diagram", "mode_shapes"]
 
 
@@ -40,12 +42,13 @@ def mode_shapes(table: xr.Dataset, modes: int = 4) -> Figure:
                   color=line.get_color(), marker=".", ms=3)
     ax_y.axhline(0, color="0.6", lw=0.5)
     ax_m.axhline(0, color="0.6", lw=0.5)
-    ax_y.set_ylabel("deflection (max = 1)")
-    ax_m.set_ylabel("joint bending moment (max = 1)")
+    ax_y.set_ylabel("deflection / max |deflection| [1]")
+    ax_m.set_ylabel("joint moment / max |moment| [1]")
     ax_m.set_xlabel(f"radius [{table['station'].attrs.get('units', '')}]")
-    ax_y.legend(fontsize=8)
-    fig.suptitle(f"{table.attrs.get('blade', '')}: {table.attrs.get('root', '')} root, "
-                 f"{table.attrs.get('elements', '')} rigid elements", fontsize=10)
+    ax_y.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # clear of shapes
+    fig.suptitle(figure_title(f"Mode shapes: {table.attrs.get('root', '')} root, "
+                              f"{table.attrs.get('elements', '')} rigid elements", table),
+                 fontsize=10)
     return fig
 
 
@@ -76,8 +79,10 @@ def fan_diagram(fan: xr.Dataset, harmonics: int = 8) -> Figure:
     top = float(fan["natural_frequency"].max())
     for n in range(1, harmonics + 1):
         ax.plot(speed, n * speed, color="0.6", lw=0.8, ls="--")
-        if n * speed[-1] < top * 1.05:
-            ax.annotate(f"{n}/rev", (speed[-1], n * speed[-1]), fontsize=7, color="0.4")
+        if n * speed[-1] < top * 1.05:  # labelled inside the axes, at its right end
+            ax.annotate(f"{n}/rev", (speed[-1], n * speed[-1]), xytext=(-2, 2),
+                        textcoords="offset points", ha="right", va="bottom", fontsize=7,
+                        color="0.4")
     design = fan.attrs.get("design_rotor_speed")
     if design is not None:
         ax.axvline(float(design), color="k", lw=0.8, ls=":", label="design rotor speed")
@@ -85,7 +90,8 @@ def fan_diagram(fan: xr.Dataset, harmonics: int = 8) -> Figure:
     ax.set_xlim(speed[0], speed[-1])
     ax.set_xlabel(f"rotor speed Omega [{unit}]")
     ax.set_ylabel(f"natural frequency [{unit}]")
-    ax.set_title(f"Fan diagram: {fan.attrs.get('blade', '')} ({fan.attrs.get('root', '')}, "
-                 f"{fan.attrs.get('elements', '')} elements)", fontsize=10)
+    ax.set_title(figure_title(f"Fan diagram: {fan.attrs.get('root', '')} root, "
+                              f"{fan.attrs.get('elements', '')} rigid elements", fan),
+                 fontsize=10)
     ax.legend(fontsize=8)
     return fig
