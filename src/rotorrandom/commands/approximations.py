@@ -30,7 +30,13 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
     result (eq. 4.2.5). CASE: a TOML file, or "articulated" / "hingeless".
     """
     from rotorrandom.commands._common import echo_written, user_errors
-    from rotorrandom.plotting.bending import approximation_errors
+    from rotorrandom.commands.output import Column, Table, emit_table
+    from rotorrandom.plotting.bending import (
+        ROUNDING,
+        approximation_errors,
+        approximation_label,
+    )
+    from rotorrandom.plotting.labels import figure_title
     from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.studies.approximations import approximations_study
 
@@ -38,34 +44,38 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
         study = approximations_study(case, elements, max_modes)
     attrs = study.attrs
     second = "stress" if "max_stress_error" in study else "moment"
-    click.echo(
-        f"{attrs['blade']}: {attrs['elements']} elements, gust {attrs['gust_spectrum']}, "
-        f"correlation {attrs['correlation']}; reference: admittance (exact)"
-    )
-    header = f"{'approximation':<18}" + "".join(
-        f"{'gamma=' + format(g, '.3g'):>24}" for g in study["lock_number"].values
-    )
-    tables = {
-        "max": "max |relative error| of RMS deflection / RMS {} along the blade",
-        "peak": (
-            "peak error: max |RMS error| / max exact RMS along the blade, deflection / {} "
-            "(not dominated by stations where the exact value is small)"
-        ),
-    }
-    for kind, title in tables.items():
-        click.echo(title.format(second))
-        click.echo(header)
-        for name in study["approximation"].values:
-            sub = study.sel(approximation=name)
-            cells = "".join(
-                f"{float(d):>11.2e} /{float(s):>10.2e} "
-                for d, s in zip(
-                    sub[f"{kind}_deflection_error"].values,
-                    sub[f"{kind}_{second}_error"].values,
-                    strict=True,
-                )
-            )
-            click.echo(f"{name:<18}{cells}")
+    measures = [(f"{kind}_{key}_error", kind, key)
+                for kind in ("max", "peak") for key in ("deflection", second)]
+    names = {"max": "max relative error, RMS", "peak": "peak error, RMS"}
+    rows = []
+    for name in study["approximation"].values:
+        for gamma in study["lock_number"].values:
+            sub = study.sel(approximation=name, lock_number=gamma)
+            rows.append((approximation_label(name), float(gamma),
+                         *(float(sub[var]) for var, _, _ in measures),
+                         float(sub["spectral_error"])))
+    exact = [approximation_label(n) for n in study["approximation"].values
+             if max(float(study[var].sel(approximation=n).max()) for var, _, _ in measures)
+             < ROUNDING]
+    notes = [
+        "max relative error: max over the blade of |RMS approx / RMS exact - 1|; peak error: "
+        "max |RMS error| / max exact RMS along the blade (not dominated by stations where "
+        "the exact value is small); spectral error: relative L2 error of the whole "
+        "deflection cross-spectral matrix",
+    ]
+    if exact:
+        notes.append(f"exact to rounding (every RMS error < {ROUNDING:g}): {', '.join(exact)} "
+                     "(a quad spectrum is odd in omega, so it adds nothing to an RMS value)")
+    emit_table(Table(
+        "approximations",
+        figure_title(f"Section 6.3 approximations against the exact admittance result (eq. "
+                     f"4.2.5): {attrs['elements']} elements, up to {attrs['max_modes']} modes",
+                     study),
+        [Column("approximation", "-", ""), Column("Lock number", "1", ".3g"),
+         *(Column(f"{names[kind]} {key}", "1", ".2e") for _, kind, key in measures),
+         Column("spectral error", "1", ".2e")],
+        rows, notes,
+    ), out)
     out.mkdir(parents=True, exist_ok=True)
     save_dataset(study, out / "approximations.nc")
     save_figure(approximation_errors(study), out / "approximations.png")

@@ -14,7 +14,14 @@ from rotorrandom.plotting.labels import (
     psd_label,
 )
 
-__all__ = ["approximation_errors", "mode_contributions", "psd_at_stations", "rms_along_blade"]
+__all__ = [
+    "ROUNDING",
+    "approximation_errors",
+    "approximation_label",
+    "mode_contributions",
+    "psd_at_stations",
+    "rms_along_blade",
+]
 
 
 def _second(result: xr.Dataset) -> str:
@@ -104,8 +111,9 @@ def psd_at_stations(
             ax_s.semilogy(x, ds, label=label)
         else:
             ax_s.plot([], [], " ", label=f"{label}: zero (hinge), not drawn")
-    ax_y.set_ylabel(psd_label(result["deflection_psd"], "deflection"))
-    ax_s.set_ylabel(psd_label(result[f"{second}_psd"], second))
+    # the unit on a line of its own: one line overflows the axis height
+    ax_y.set_ylabel(psd_label(result["deflection_psd"], "deflection").replace(" [", "\n["))
+    ax_s.set_ylabel(psd_label(result[f"{second}_psd"], second).replace(" [", "\n["))
     ax_s.set_xlabel(xlabel)
     add_per_rev_axis(ax_y, result["deflection_psd"], rotor_speed)
     for ax in (ax_y, ax_s):
@@ -142,20 +150,36 @@ def mode_contributions(result: xr.Dataset) -> Figure:
             share = result[f"mode_contribution_{key}"] / result[f"mean_square_{key}"]
         for mode in result["mode"].values[:6]:
             ax.plot(result[dim], share.sel(mode=mode), marker=".", label=f"mode {mode}")
-        ax.set_ylabel(f"share of mean-square {key}")
+        ax.set_ylabel(f"share of mean-square {key} [1]")
         ax.axhline(0, color="0.6", lw=0.5)
     axes[0].legend(fontsize=8, ncol=3)
     axes[1].set_xlabel("radius [m]")
+    fig.suptitle(figure_title("Modal shares of the mean squares (the rest to 1: cross-modal "
+                              "terms)", result), fontsize=10)
     return fig
+
+
+#: Below this relative error an approximation is exact to rounding: not drawn, named in a note.
+ROUNDING = 1e-10
+
+
+def approximation_label(name: str) -> str:
+    """The printed name of a Section 6.3 approximation (``"1 modes"`` is ``"1 mode"``)."""
+    return "1 mode" if str(name) == "1 modes" else str(name)
 
 
 def approximation_errors(study: xr.Dataset) -> Figure:
     """Relative RMS errors of the Section 6.3 approximations against Lock number.
 
-    Top row: the largest relative error along the blade (``max_*_error``); bottom
-    row: the peak error, largest absolute error over the largest exact RMS value
-    (``peak_*_error``), which stations with a small exact value (the tip stress of a
-    hingeless blade) do not dominate.
+    Left column: the couplings neglected (cross damping, cross correlations);
+    right column: the mode truncations N = 1, 2, ...; top row deflection, bottom
+    row stress (or moment). Solid lines: the largest relative error along the blade
+    (``max_*_error``); dashed: the peak error, largest absolute error over the
+    largest exact RMS value (``peak_*_error``), which stations with a small exact
+    value (the tip stress of a hingeless blade) do not dominate. Approximations
+    whose errors are all below :data:`ROUNDING` (dropping the quad spectra, which
+    integrate to zero over the two-sided axis) are exact to rounding: they are
+    named in a note with their largest error, not drawn.
 
     Parameters
     ----------
@@ -166,23 +190,52 @@ def approximation_errors(study: xr.Dataset) -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    fig = Figure(figsize=(9, 9), layout="constrained")
-    axes = fig.subplots(2, 2, sharey=True, sharex=True)
     second = "stress" if "max_stress_error" in study else "moment"
-    floor = 1e-16
+    keys = ("deflection", second)
+    names = [str(n) for n in study["approximation"].values]
+    largest = {n: max(float(study[f"{kind}_{key}_error"].sel(approximation=n).max())
+                      for kind in ("max", "peak") for key in keys) for n in names}
+    exact = [n for n in names if largest[n] < ROUNDING]
+    modes = [n for n in names if n.endswith(("modes", "mode")) and n not in exact]
+    couplings = [n for n in names if n not in exact and n not in modes]
+    fig = Figure(figsize=(10, 8), layout="constrained")
+    axes = fig.subplots(2, 2, sharex=True, sharey="row")
     gamma = study["lock_number"].values
-    for row, kind in zip(axes, ("max", "peak"), strict=True):
-        for name in study["approximation"].values:
-            sub = study.sel(approximation=name)
-            for ax, key in zip(row, ("deflection", second), strict=True):
-                values = np.maximum(sub[f"{kind}_{key}_error"], floor)
-                ax.semilogy(gamma, values, marker="o", label=str(name))
-    for ax, key in zip(axes[0], ("deflection", second), strict=True):
-        ax.set_title(key, fontsize=9)
-    axes[0, 0].set_ylabel("max relative error along the blade (0 drawn at 1e-16)")
-    axes[1, 0].set_ylabel("max |error| / max exact RMS along the blade")
+    markers = "osD^vP*X"
+    for col, (group, colours) in enumerate(
+        ((couplings, [f"C{k}" for k in range(len(couplings))]),
+         (modes, [_viridis(k, len(modes)) for k in range(len(modes))]))
+    ):
+        for row, key in enumerate(keys):
+            ax = axes[row, col]
+            for k, name in enumerate(group):
+                sub = study.sel(approximation=name)
+                style = {"color": colours[k], "marker": markers[k % len(markers)]}
+                ax.semilogy(gamma, sub[f"max_{key}_error"], **style,
+                            label=approximation_label(name))
+                ax.semilogy(gamma, sub[f"peak_{key}_error"], **style, ls="--", mfc="none")
+            ax.grid(True, which="both", alpha=0.3)
+    axes[0, 0].set_title("couplings neglected", fontsize=9)
+    axes[0, 1].set_title("modes kept (truncation)", fontsize=9)
+    for row, key in enumerate(keys):
+        axes[row, 0].set_ylabel(f"relative error of RMS {key} [1]")
     for ax in axes[1]:
-        ax.set_xlabel("Lock number")
-    axes[0, 0].legend(fontsize=7)
-    fig.suptitle("Section 6.3 approximations against the exact admittance result", fontsize=10)
+        ax.set_xlabel("Lock number gamma [1]")
+    for ax in axes[0]:
+        ax.plot([], [], color="0.3", label="max relative error along the blade")
+        ax.plot([], [], color="0.3", ls="--", label="peak: max |error| / max exact RMS")
+        ax.legend(fontsize=7, loc="best")
+    notes = [f"{approximation_label(n)}: exact to rounding (largest error {largest[n]:.1e}), "
+             "not drawn" for n in exact]
+    if notes:
+        fig.supxlabel("\n".join(notes), fontsize=8)
+    fig.suptitle(figure_title("Section 6.3 approximations against the exact admittance "
+                              "result (eq. 4.2.5)", study), fontsize=10)
     return fig
+
+
+def _viridis(k: int, n: int) -> tuple[float, float, float, float]:
+    """The k-th of n colours of the viridis map, dark to light (0.85 at most: visible)."""
+    from matplotlib import colormaps
+
+    return colormaps["viridis"](0.85 * k / max(n - 1, 1))
