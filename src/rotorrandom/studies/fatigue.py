@@ -21,6 +21,7 @@ import warnings
 import numpy as np
 import xarray as xr
 
+from rotorrandom import units
 from rotorrandom.blade.definition import ELEMENTS
 from rotorrandom.cases.fatigue import FatigueCase
 from rotorrandom.errors import InputError, RotorRandomWarning
@@ -82,7 +83,8 @@ def fatigue_study(
         ``zero_crossing_rate`` and ``peak_rate`` [s-1] and ``*_per_rev`` [1],
         ``damage_rate(estimate, joint)`` [h-1], ``life`` [h], ``equivalent_amplitude`` [Pa],
         ``rainflow_standard_error`` [h-1] (with the check), ``expected_maximum`` [Pa]
-        (steady plus fluctuating); ``psd(joint, omega)``; ``level`` and ``probability``
+        (steady plus fluctuating); ``psd(joint, omega)``, two-sided in azimuth time
+        (per rad/rev, the package's spectrum attrs); ``level`` and ``probability``
         (joint, level_index) of the largest fluctuating stress. ``estimate`` names the
         FLife methods on the time-averaged PSD (a), ``azimuth_resolved`` (b),
         ``crossing_bound`` (Rychlik's upper bound of rainflow), ``crossing_dirlik`` (the
@@ -155,13 +157,12 @@ def fatigue_study(
             "level": (("joint", "level_index"), extremes.level.values, {"units": "Pa"}),
             "probability": (("joint", "level_index"), extremes.probability.values,
                             {"units": "1", "long_name": "P(largest fluctuating stress <= x)"}),
-            "psd": (("joint", "omega"), ds.psd.values,
-                    {"units": "Pa2", "long_name": "time-averaged stress PSD, two-sided, "
-                     "per (rad/rev)"}),
+            "psd": (("joint", "omega"), ds.psd.values, units.spectrum_attrs(
+                "Pa", "per rev", long_name="time-averaged stress PSD (harmonic transfer), "
+                "two-sided")),
         },
         coords={"joint": joint, "estimate": est,
-                "omega": ("omega", ds.psd.omega.values, {"units": "1",
-                                                         "long_name": "frequency [per rev]"})},
+                "omega": ("omega", ds.psd.omega.values, units.frequency_attrs("per rev"))},
     )
     if runs:
         out["rainflow_standard_error"] = ("joint", ds.rainflow_standard_error.values
@@ -171,6 +172,7 @@ def fatigue_study(
         rotor_speed=omega, exposure_hours=float(table.exposure_hours),
         reference_cycles=float(table.reference_cycles), sn_C=float(sn.C), sn_k=float(sn.k),
         stress_measure="amplitude", mean_stress_rule=table.mean_stress_rule,
-        realizations=int(runs),
+        realizations=int(runs), gust_spectrum=schema.gust.spectrum,
+        gust_sigma=float(schema.gust.sigma), correlation="full",
     )
     return out
