@@ -6,14 +6,29 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
+from rotorrandom.plotting.labels import figure_title, frequency_axis, psd_label
+
 __all__ = ["estimate_figure", "evolutionary_figure", "variance_history"]
 
 
-def _title(ds: xr.Dataset) -> str:
+def _title(ds: xr.Dataset, what: str) -> str:
+    """``what``, the case, blade and gust, then the Lock number and the theory."""
     a = ds.attrs
-    return (f"{a.get('blade', 'blade')}, Lock number {a.get('lock_number', float('nan')):.3g}\n"
-            f"gust {a.get('gust_spectrum', '')} sigma = {a.get('gust_sigma', float('nan')):g} "
-            f"m/s; {a.get('theory', '')}")
+    return (figure_title(what, ds) + f"\nLock number {a.get('lock_number', float('nan')):.3g}; "
+            f"{a.get('theory', '')}")
+
+
+def _per_time(da: xr.DataArray) -> float:
+    """The factor from rad/s to the unit of the spectrum's frequency axis (rad/s or Hz)."""
+    dim, _, _ = frequency_axis(da)
+    unit = str(da[dim].attrs.get("frequency_unit", "rad/s"))
+    return 1.0 / (2 * np.pi) if unit == "Hz" else 1.0
+
+
+def _frequency_text(value: float, da: xr.DataArray) -> str:
+    dim, _, _ = frequency_axis(da)
+    unit = str(da[dim].attrs.get("frequency_unit", "rad/s"))
+    return f"{value:.2f} {unit}"
 
 
 def variance_history(ds: xr.Dataset) -> Figure:
@@ -48,19 +63,23 @@ def variance_history(ds: xr.Dataset) -> Figure:
                          label=f"Monte Carlo, {ds.attrs['realizations']} runs (+-2 s.e.)")
     top.set_ylabel("RMS flapping [deg]")
     top.legend(loc="upper left", fontsize=8)
-    top.set_title(_title(ds), fontsize=9)
+    top.set_title(_title(ds, "RMS flapping through the manoeuvre"), fontsize=9)
     bottom.plot(t, ds["rotor_speed"].values, color="k")
     bottom.set_ylabel("rotor speed [rad/s]")
     bottom.set_xlabel("time [s]")
     twin = bottom.twinx()
     mu = ds["advance_ratio"].values
     twin.plot(t, np.where(np.isfinite(mu), mu, np.nan), color="C3", ls="--")
-    twin.set_ylabel("advance ratio", color="C3")
+    twin.set_ylabel("advance ratio mu [1]", color="C3")
     return fig
 
 
 def evolutionary_figure(ds: xr.Dataset) -> Figure:
     """The exact evolutionary (Priestley) PSD of the flapping angle over time and frequency.
+
+    Drawn in the result's PSD convention (two-sided per rad/s, or one-sided per Hz
+    after :func:`rotorrandom.spectra.conventions.apply_psd_convention`), against
+    its own frequency axis.
 
     Parameters
     ----------
@@ -70,31 +89,36 @@ def evolutionary_figure(ds: xr.Dataset) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        Colour map of log10 PSD [rad^2 s/rad, two-sided] against time [s] and
-        frequency [Hz], with the rotor speed's 1/rev and 2/rev lines.
+        Colour map of log10 PSD against time [s] and frequency, with the rotor
+        speed's 1/rev and 2/rev lines.
     """
-    fig = Figure(figsize=(10, 5), layout="constrained")
+    fig = Figure(figsize=(10, 5.5), layout="constrained")
     ax = fig.subplots()
-    psd = ds["evolutionary_psd"].values
+    da = ds["evolutionary_psd"]
+    _, y, ylabel = frequency_axis(da)
+    psd = da.values
     floor = psd[psd > 0].max() * 1e-8 if np.any(psd > 0) else 1.0
-    hz = ds["omega"].values / (2 * np.pi)
-    image = ax.pcolormesh(ds["frozen_time"].values, hz, np.log10(np.maximum(psd, floor)).T,
+    image = ax.pcolormesh(ds["frozen_time"].values, y, np.log10(np.maximum(psd, floor)).T,
                           shading="nearest", cmap="viridis")
-    fig.colorbar(image, ax=ax, label="log10 PSD of beta [rad^2 s/rad], two-sided")
+    fig.colorbar(image, ax=ax, label="log10 of the " + psd_label(da, "beta")
+                 .replace(" [", "\n[") + " (8 decades shown)")
     t = ds["time"].values
+    k_axis = _per_time(da)
     for k in (1, 2):
-        ax.plot(t, k * ds["rotor_speed"].values / (2 * np.pi), color="w", lw=0.8, ls=":")
-        ax.annotate(f"{k}/rev", (t[0], k * float(ds["rotor_speed"][0]) / (2 * np.pi)),
+        ax.plot(t, k * k_axis * ds["rotor_speed"].values, color="w", lw=0.8, ls=":")
+        ax.annotate(f"{k}/rev", (t[0], k * k_axis * float(ds["rotor_speed"][0])),
                     color="w", fontsize=8, va="bottom")
-    ax.set_ylim(hz[0], hz[-1])
+    ax.set_ylim(y[0], y[-1])
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("frequency [Hz]")
-    ax.set_title("exact evolutionary spectrum of the flapping angle\n" + _title(ds), fontsize=9)
+    ax.set_ylabel(ylabel)
+    ax.set_title(_title(ds, "Exact evolutionary spectrum of the flapping angle"), fontsize=9)
     return fig
 
 
 def estimate_figure(ds: xr.Dataset) -> Figure:
     """The short-time Fourier estimate from the Monte Carlo records against its expectation.
+
+    Drawn in the result's PSD convention, like :func:`evolutionary_figure`.
 
     Parameters
     ----------
@@ -107,26 +131,26 @@ def estimate_figure(ds: xr.Dataset) -> Figure:
         The estimate (+-2 standard errors) and its exact expectation against time, at
         three frequencies.
     """
-    fig = Figure(figsize=(10, 5), layout="constrained")
+    fig = Figure(figsize=(10, 5.5), layout="constrained")
     ax = fig.subplots()
-    omega = ds["estimate_omega"].values
+    da = ds["estimated_psd"]
+    _, f, _ = frequency_axis(da)
     t = ds["frame_time"].values
-    for colour, k in zip(("C0", "C1", "C2"), (0, omega.size // 6, omega.size // 3),
-                         strict=True):
-        est = ds["estimated_psd"].values[:, k]
+    for colour, k in zip(("C0", "C1", "C2"), (0, f.size // 6, f.size // 3), strict=True):
+        est = da.values[:, k]
         err = ds["estimated_psd_standard_error"].values[:, k]
-        label = f"{omega[k] / (2 * np.pi):.2f} Hz"
+        label = _frequency_text(float(f[k]), da)
         ax.errorbar(t, est, yerr=2 * err, fmt="o", ms=3, color=colour, capsize=2,
                     label=f"estimate, {label} (+-2 s.e.)")
         ax.plot(t, ds["expected_estimated_psd"].values[:, k], color=colour,
                 label=f"exact expectation, {label}")
     ax.set_yscale("log")
     ax.set_xlabel("time [s] (frame centre)")
-    ax.set_ylabel("PSD of beta [rad^2 s/rad], two-sided")
+    ax.set_ylabel(psd_label(da, "beta").replace(" [", "\n["))
     ax.legend(fontsize=8, ncol=2)
     ax.set_title(
-        f"short-time Fourier estimate from {ds.attrs['realizations']} manoeuvres, Hann frame "
-        f"{ds.attrs['estimate_frame_seconds']:.2f} s (resolution "
-        f"{ds.attrs['estimate_frequency_resolution'] / (2 * np.pi):.2f} Hz)\n" + _title(ds),
+        _title(ds, f"Short-time Fourier estimate from {ds.attrs['realizations']} manoeuvres, "
+               f"Hann frame {ds.attrs['estimate_frame_seconds']:.2f} s (resolution "
+               f"{ds.attrs['estimate_frequency_resolution'] / (2 * np.pi):.2f} Hz)"),
         fontsize=9)
     return fig
