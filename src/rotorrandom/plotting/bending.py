@@ -164,7 +164,17 @@ ROUNDING = 1e-10
 
 
 def approximation_label(name: str) -> str:
-    """The printed name of a Section 6.3 approximation (``"1 modes"`` is ``"1 mode"``)."""
+    """The printed name of a Section 6.3 approximation (``"1 modes"`` is ``"1 mode"``).
+
+    Parameters
+    ----------
+    name : str
+        The study's ``approximation`` coordinate value.
+
+    Returns
+    -------
+    str
+    """
     return "1 mode" if str(name) == "1 modes" else str(name)
 
 
