@@ -21,6 +21,7 @@ __all__ = [
     "mode_contributions",
     "psd_at_stations",
     "rms_along_blade",
+    "spectra_at_radii",
 ]
 
 
@@ -98,11 +99,40 @@ def psd_at_stations(
     """
     stations = result["psd_station"].values if stations is None else stations
     rotor_speed = float(result.attrs["rotor_speed"]) if rotor_speed is None else rotor_speed
+    return spectra_at_radii(result, stations, rotor_speed,
+                            figure_title("Bending response spectra", result))
+
+
+def spectra_at_radii(result: xr.Dataset, radii, rotor_speed: float | None,
+                     title: str) -> Figure:
+    """Deflection PSDs at the stations and moment (or stress) PSDs at the joints nearest ``radii``.
+
+    The figure of :func:`psd_at_stations` and of
+    :func:`rotorrandom.plotting.forward_flight.psd_at_joints`: in the result's PSD
+    convention against its own frequency axis, a per-rev axis on top, log axes 8
+    decades deep; a joint whose spectrum is zero (a hinge) is named in the legend,
+    not drawn.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        With ``deflection_psd(station)`` and ``moment_psd`` or ``stress_psd(joint)``.
+    radii : sequence of float
+        Radii [m]; the nearest station and joint of each are drawn.
+    rotor_speed : float or None
+        Omega [rad/s] for the per-rev axis (none without it).
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     fig = Figure(figsize=(8, 7), layout="constrained")
     ax_y, ax_s = fig.subplots(2, 1, sharex=True)
     second = _second(result)
     _, x, xlabel = frequency_axis(result["deflection_psd"])
-    for r in stations:
+    for r in radii:
         dy = result["deflection_psd"].sel(station=r, method="nearest")
         ax_y.semilogy(x, dy, label=f"station r = {float(dy.station):.3g} m")
         ds = result[f"{second}_psd"].sel(joint=r, method="nearest")
@@ -118,9 +148,9 @@ def psd_at_stations(
     add_per_rev_axis(ax_y, result["deflection_psd"], rotor_speed)
     for ax in (ax_y, ax_s):
         limit_decades(ax, 8.0)
-    ax_y.legend(fontsize=8)
-    ax_s.legend(fontsize=8)
-    fig.suptitle(figure_title("Bending response spectra", result), fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle(title, fontsize=10)
     return fig
 
 

@@ -6,13 +6,8 @@ import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
-from rotorrandom.plotting.labels import (
-    add_per_rev_axis,
-    figure_title,
-    frequency_axis,
-    limit_decades,
-    psd_label,
-)
+from rotorrandom.plotting.bending import spectra_at_radii
+from rotorrandom.plotting.labels import figure_title
 
 __all__ = ["crossing_rates", "psd_at_joints", "rms_against_azimuth", "rms_along_blade", "rms_disk"]
 
@@ -24,10 +19,6 @@ def _title(result: xr.Dataset, what: str) -> str:
     theory = "strip theory" if attrs.get("theory") == "strip" else "eq. 3.1.1 aerodynamics"
     return (figure_title(f"{what} in forward flight", result)
             + f"\n{theory}, {flow}, {attrs.get('input', 'gust')} input")
-
-
-def _second(result: xr.Dataset) -> str:
-    return "stress" if "rms_stress" in result else "moment"
 
 
 def _closed(values: np.ndarray, azimuth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -179,29 +170,8 @@ def psd_at_joints(result: xr.Dataset, radii: list[float] | None = None) -> Figur
     if radii is None:
         carrying = joint[result["rms_moment"].values > 0]
         radii = [carrying[0], carrying[carrying.size // 2], carrying[-1]]
-    second = _second(result)
-    fig = Figure(figsize=(8, 7), layout="constrained")
-    ax_y, ax_m = fig.subplots(2, 1, sharex=True)
-    _, x, xlabel = frequency_axis(result["deflection_psd"])
-    for r in radii:
-        dy = result["deflection_psd"].sel(station=r, method="nearest")
-        ax_y.semilogy(x, dy, label=f"station r = {float(dy.station):.3g} m")
-        dm = result[f"{second}_psd"].sel(joint=r, method="nearest")
-        label = f"joint r = {float(dm.joint):.3g} m"
-        if float(np.max(np.abs(dm))) > 0:
-            ax_m.semilogy(x, dm, label=label)
-        else:
-            ax_m.plot([], [], " ", label=f"{label}: zero (hinge), not drawn")
-    ax_y.set_ylabel(psd_label(result["deflection_psd"], "deflection").replace(" [", "\n["))
-    ax_m.set_ylabel(psd_label(result[f"{second}_psd"], second).replace(" [", "\n["))
-    ax_m.set_xlabel(xlabel)
-    add_per_rev_axis(ax_y, result["deflection_psd"], rotor_speed)
-    for ax in (ax_y, ax_m):
-        limit_decades(ax, 8.0)
-        ax.legend(fontsize=8)
-        ax.grid(alpha=0.3, which="both")
-    fig.suptitle(_title(result, "Time-averaged spectra (harmonic transfer)"), fontsize=9)
-    return fig
+    return spectra_at_radii(result, radii, rotor_speed,
+                            _title(result, "Time-averaged spectra (harmonic transfer)"))
 
 
 def crossing_rates(result: xr.Dataset) -> Figure:
