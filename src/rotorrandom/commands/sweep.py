@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import click
 
+from rotorrandom.commands.output import psd_convention_option
+
 
 @click.command("sweep")
 @click.argument("sweep_file")
@@ -25,16 +27,22 @@ import click
               help="Import the modules named by the file's [sweep] imports. This RUNS "
                    "THEIR CODE: use it only for sweep files you trust.")
 @click.option("--progress/--no-progress", default=True, show_default=True)
+@psd_convention_option()
 def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout: float,
             workers: int, retries: int, retry_errors: bool, dashboard: bool,
-            allow_imports: bool, progress: bool) -> None:
+            allow_imports: bool, progress: bool, psd_convention: str) -> None:
     """Compute every point of SWEEP_FILE missing from the store --out, then combine them.
 
-    SWEEP_FILE is a sweep TOML file or the packaged sweep ``sweep-flapping``. A
+    SWEEP_FILE is a sweep TOML file or a packaged sweep: sweep-flapping,
+    sweep-bending, sweep-forward-flight, sweep-fatigue, sweep-rotational. A
     file whose [sweep] imports names modules (plugins that register models) is
     refused unless --allow-imports is given: importing a module runs its code.
     A second sweep on a store in use is refused (not queued); damaged point
-    files (truncated, empty) are named and computed again.
+    files (truncated, empty) are named and computed again. --out is the store
+    itself (written point by point, not all at once): combined.nc (its spectra in
+    --psd-convention; the point files keep the two-sided one, so any run resumes
+    them), sweep.png with the model's headline quantity over the grid, whose table
+    is printed and written as sweep.csv, and summary.html.
     """
     from rotorrandom.commands._common import user_errors
     from rotorrandom.sweep import load_sweep, run_sweep
@@ -44,7 +52,57 @@ def command(sweep_file: str, out: str, scheduler: str | None, scheduler_timeout:
         click.echo(f"sweep: {len(sweep.points)} points of model {sweep.model!r}")
         run = run_sweep(sweep, out, scheduler=scheduler, workers=workers, retries=retries,
                         retry_errors=retry_errors, progress=progress, dashboard=dashboard,
-                        scheduler_timeout=scheduler_timeout,
+                        scheduler_timeout=scheduler_timeout, psd_convention=psd_convention,
                         notify=lambda message: click.echo(message, err=True))
     click.echo(f"computed {run.computed}, reused {run.reused}, failed {run.failed}")
     click.echo(f"wrote {run.combined.attrs['points_ok']} points to {out}/combined.nc")
+    _headline(run.combined, list(sweep.grid), sweep_file, out)
+
+
+def _headline(combined, grid: list[str], sweep_file: str, out: str) -> None:
+    """Print (and write as ``sweep.csv``) the table of the headline quantity, draw
+    ``sweep.png`` into the store, and write its ``summary.html`` (the store is not a
+    staged folder, so the command writes the page itself)."""
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    from rotorrandom.commands.output import Column, Table, emit_table
+    from rotorrandom.commands.summary import write_summary
+    from rotorrandom.plotting.sweep import sweep_figure
+    from rotorrandom.results import save_figure
+
+    store = Path(out)
+    name = combined.attrs.get("headline")
+    title = f"sweep {Path(sweep_file).name}: model {combined.attrs['model']!r}"
+    tables = []
+    if name is not None and combined.attrs["points_ok"] > 0:
+        values = combined[name]
+        columns = [_column(combined[a], a) for a in grid]
+        columns.append(Column(values.attrs.get("long_name", name),
+                              values.attrs.get("units", "1"), ".6g"))
+        rows = [[point[a].item() for a in grid] + [point.item()]
+                for point in values.stack(point=grid).transpose("point")]
+        status = combined["status"].values.ravel()
+        notes = [f"{int((status != 'ok').sum())} points failed or are missing (nan): see "
+                 "the status and error variables of combined.nc"] if (status != "ok").any() \
+            else []
+        table = Table("sweep", f"{title}: {name} at every point", columns, rows, notes)
+        emit_table(table, store)
+        tables.append(table)
+        figure = sweep_figure(combined, name, grid, title)
+        save_figure(figure, store / "sweep.png")
+        plt.close(figure)
+        click.echo(f"wrote {store / 'sweep.png'} ({name} against the grid)")
+    else:
+        click.echo("no point succeeded: no table or figure")
+    write_summary(store, tables, title=title)
+
+
+def _column(coordinate, name: str):
+    """The column of a grid axis: its unit from the combined Dataset (words: '-')."""
+    from rotorrandom.commands.output import Column
+
+    if coordinate.dtype.kind in "OSUb":
+        return Column(name, "-")
+    return Column(name, coordinate.attrs.get("units", "1"), ".6g")
