@@ -241,3 +241,33 @@ def test_fatigue_shares_do_not_depend_on_the_convention(runs):
     omega = float(_open(runs, "fatigue", "two-sided-rad").attrs["rotor_speed"])
     np.testing.assert_allclose(shares["one-sided-hz"],
                                shares["two-sided-rad"] * 2 * np.pi / omega, rtol=1e-12)
+
+
+def _titles(fig) -> str:
+    texts = [fig._suptitle.get_text()] if fig._suptitle is not None else []
+    return "\n".join(texts + [ax.get_title() for ax in fig.axes])
+
+
+def test_every_figure_names_the_blade_and_the_gust(runs):
+    from rotorrandom.plotting import bending, fatigue, forward_flight, manoeuvre, modes
+
+    figures = {
+        ("bending-flight", "one-sided-hz"): [
+            forward_flight.rms_disk, forward_flight.rms_along_blade,
+            forward_flight.rms_against_azimuth, forward_flight.psd_at_joints,
+            forward_flight.crossing_rates],
+        ("fatigue", "one-sided-hz"): [fatigue.damage_along_span, fatigue.psd_sensitivity,
+                                      fatigue.extreme_distribution],
+        ("manoeuvre", "one-sided-hz"): [manoeuvre.variance_history,
+                                        manoeuvre.evolutionary_figure,
+                                        manoeuvre.estimate_figure],
+        ("approximations", None): [bending.approximation_errors],
+        ("modes", None): [modes.mode_shapes, modes.fan_diagram],
+    }
+    for key, draws in figures.items():
+        ds = _open(runs, *key)
+        for draw in draws:
+            text = _titles(draw(ds))
+            assert ds.attrs["blade"] in text, (key, draw.__name__, text)
+            if "gust_spectrum" in ds.attrs:
+                assert f"gust {ds.attrs['gust_spectrum']}" in text, (key, draw.__name__, text)
