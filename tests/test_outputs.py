@@ -103,7 +103,7 @@ WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "swe
              "fatigue", "sweep-bending"}
 # commands that write two-sided spectra, run again with --psd-convention one-sided-hz
 ONE_SIDED = ["spectrum", "spectrum-rotating", "figure2", "bending", "bending-flight", "rig",
-             "analyze", "manoeuvre", "sweep"]
+             "analyze", "manoeuvre", "sweep", "fatigue"]
 
 
 @pytest.fixture(scope="module")

@@ -107,8 +107,9 @@ def _table_html(table: Table, csv_name: str | None) -> str:
         body.append(f"<tr>{tds}</tr>")
     link = f' (<a href="{_e(csv_name)}">{_e(csv_name)}</a>)' if csv_name else ""
     notes = "".join(f'<p class="note">{_e(n)}</p>' for n in table.notes)
+    title = "<br>".join(_e(line) for line in str(table.title).splitlines())
     return (
-        f"<h3>{_e(table.title)}{link}</h3>\n<table>\n<thead><tr>{head}</tr>"
+        f"<h3>{title}{link}</h3>\n<table>\n<thead><tr>{head}</tr>"
         f'<tr class="units">{unit_row}</tr></thead>\n<tbody>\n' + "\n".join(body)
         + "\n</tbody>\n</table>\n" + notes
     )

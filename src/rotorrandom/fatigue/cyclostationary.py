@@ -67,6 +67,7 @@ Damage is per radian of azimuth unless named ``per_rev`` (times 2 pi) or
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import numpy as np
@@ -257,6 +258,18 @@ def upcrossing_rate(
     return correlated_upcrossing_rate(level, s1**2, s2**2, r * s1 * s2)
 
 
+@functools.cache
+def _rayleigh_rule() -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes u in [0, U_MAX] and weights times the Rayleigh density
+    (computed once: ``leggauss`` solves a 400 x 400 eigenproblem)."""
+    nodes, weights = np.polynomial.legendre.leggauss(RAYLEIGH_POINTS)
+    u = 0.5 * _U_MAX * (nodes + 1)
+    w = 0.5 * _U_MAX * weights * u * np.exp(-0.5 * u**2)
+    u.flags.writeable = False
+    w.flags.writeable = False
+    return u, w
+
+
 def rayleigh_damage_per_cycle(sigma: Any, sn_curve: Any) -> np.ndarray:
     """Expected damage of one cycle whose amplitude is Rayleigh with parameter sigma.
 
@@ -279,9 +292,7 @@ def rayleigh_damage_per_cycle(sigma: Any, sn_curve: Any) -> np.ndarray:
         Damage per cycle, shape of ``sigma``.
     """
     s = np.asarray(sigma, dtype=float)
-    nodes, weights = np.polynomial.legendre.leggauss(RAYLEIGH_POINTS)
-    u = 0.5 * _U_MAX * (nodes + 1)
-    w = 0.5 * _U_MAX * weights * u * np.exp(-0.5 * u**2)
+    u, w = _rayleigh_rule()
     amplitude = s[..., None] * u
     with np.errstate(divide="ignore"):
         n = np.asarray(sn_curve.cycles_to_failure(np.where(amplitude > 0, amplitude, 1.0)))
