@@ -96,14 +96,15 @@ RUNS: dict[str, list[str]] = {
     "sweep-bending": ["sweep", "{tmp}/sweep_bending.toml", "--out", "{out}", "--workers", "0",
                       "--no-progress"],
     "manoeuvre": ["manoeuvre", "{tmp}/manoeuvre.toml", "--out", "{out}"],
+    "simulate": ["simulate", "--out", "{out}", "--elements", "4", "--revolutions", "20"],
 }
 # commands whose inputs are a case file (packaged by default, or given)
 # (analyze reads a case only with --case: the rig's record carries the rotor's values)
 WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "sweep", "manoeuvre",
-             "fatigue", "sweep-bending"}
+             "fatigue", "sweep-bending", "simulate"}
 # commands that write two-sided spectra, run again with --psd-convention one-sided-hz
 ONE_SIDED = ["spectrum", "spectrum-rotating", "figure2", "bending", "bending-flight", "rig",
-             "analyze", "manoeuvre", "sweep"]
+             "analyze", "manoeuvre", "sweep", "fatigue"]
 
 
 @pytest.fixture(scope="module")
@@ -324,7 +325,7 @@ def test_summary_page_is_static_and_links_only_its_files(outputs, name):
                 assert f"<td>{var}</td>" in text, f"{path.name}: {var} not on the page"
 
 
-@pytest.mark.parametrize("name", ["bending", "fatigue", "figure2", "analyze", "sweep"])
+@pytest.mark.parametrize("name", ["bending", "fatigue", "figure2", "analyze", "sweep", "simulate"])
 def test_summary_page_renders_in_chromium_with_every_image(outputs, name, tmp_path):
     from browser import render, screenshot
 

@@ -193,3 +193,7 @@ __all__ += ["Sampling", "TurbulenceKind", "VelocityComponent"]
 PsdConvention = Literal["two-sided-rad", "one-sided-hz"]
 """Written spectra: two-sided per rad/s (the package's own), or one-sided per Hz."""
 __all__ += ["PsdConvention"]
+# issue 16: the model whose time series ``rotorrandom simulate`` writes (studies/time_series.py)
+TimeSeriesModel = Literal["bending", "flapping"]
+"""The elastic blade (rigid elements), or the rigid flapping blade of eq. 3.1.1."""
+__all__ += ["TimeSeriesModel"]
