@@ -225,3 +225,21 @@ def test_blade_case_file_round_trips_through_the_check_output(
     again = validate(BladeCaseFile, tomllib.loads(resolved_toml(case)))
     assert again == case
     assert again.build().blade.elements == elements
+
+
+def test_check_output_is_itself_a_case_file(tmp_path):
+    """`rotorrandom check articulated > blade.toml` gives a case that checks and runs the same."""
+    import tomllib
+
+    from click.testing import CliRunner
+
+    from rotorrandom.cli import main
+
+    printed = CliRunner().invoke(main, ["check", "articulated"])
+    assert printed.exit_code == 0, printed.output
+    tomllib.loads(printed.output)  # every line outside the TOML is a comment
+    (tmp_path / "blade.toml").write_text(printed.output)
+    again = CliRunner().invoke(main, ["check", str(tmp_path / "blade.toml")])
+    assert again.exit_code == 0, again.output
+    body = [ln for ln in again.output.splitlines() if not ln.startswith("# ")]
+    assert body == [ln for ln in printed.output.splitlines() if not ln.startswith("# ")]

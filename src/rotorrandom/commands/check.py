@@ -19,7 +19,8 @@ def command(case: str, kind: str | None) -> None:
     Every table and key is checked against its schema (docs/case-files.md) and the
     domain objects are built, so what passes here runs. The case is printed back as
     TOML with every default filled in (keys left absent are shown as comments), a
-    complete case file in itself. Nothing is computed or written. Exit status 1 on
+    complete case file in itself: `rotorrandom check articulated > blade.toml` gives
+    a case to edit (the lines around the TOML are comments). Nothing is computed or written. Exit status 1 on
     any problem.
     """
     from rotorrandom.cases.base import resolve_case
@@ -35,6 +36,6 @@ def command(case: str, kind: str | None) -> None:
     click.echo(resolved_toml(checked.case))
     points = getattr(checked.built, "points", None)
     if points is not None:
-        click.echo(f"{len(points)} sweep points")
+        click.echo(f"# {len(points)} sweep points")
     runs = ", ".join(f"rotorrandom {c} {case}" for c in checked.kind.commands)
-    click.echo(f"runs with: {runs}")
+    click.echo(f"# runs with: {runs}")
