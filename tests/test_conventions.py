@@ -82,6 +82,10 @@ def test_azimuth_time_is_per_cycle_per_rev_or_per_hz_with_the_rotor_speed():
     ds = _ou(nu, "per rev", "rad")
     per_rev = apply_psd_convention(ds, "one-sided-hz")
     assert per_rev["frequency"].attrs["frequency_unit"] == "cycles/rev"
+    # n rad per rad of azimuth is n cycles per rev: the same numbers, G = 2 S
+    np.testing.assert_array_equal(per_rev["frequency"].values, nu)
+    np.testing.assert_allclose(per_rev["gust_psd"].values, 2 * ds["gust_psd"].values,
+                               rtol=1e-15)
     assert per_rev["gust_psd"].attrs["units"] == "rad2"
     omega_rotor = 23.1
     hz = apply_psd_convention(ds, "one-sided-hz", rotor_speed=omega_rotor)
@@ -90,6 +94,30 @@ def test_azimuth_time_is_per_cycle_per_rev_or_per_hz_with_the_rotor_speed():
     for one in (per_rev, hz):
         assert float(one["gust_psd"].integrate("frequency")) == pytest.approx(
             2 * float(ds["gust_psd"].integrate("omega")), rel=1e-13)
+
+
+def test_per_cycle_per_rev_matches_welch_on_a_record_sampled_in_azimuth():
+    """An Ornstein-Uhlenbeck record in azimuth time, b = 0.5 per rev, 64 samples/rev.
+
+    ``welch(fs=64)`` gives the density per cycle/rev; the converted closed form must
+    agree in level and in where the spectrum falls (its half-power point is at
+    f = b = 0.5 cycles/rev, not at b / 2 pi). 2^20 samples, 2^12-point segments:
+    ~500 averages, 5 % per bin; bands of ~20 bins checked to 5 % (4 standard errors).
+    """
+    rng = np.random.default_rng(61)
+    b, spr, n = 0.5, 64, 2**20
+    a = np.exp(-b * 2 * np.pi / spr)  # one sample is 2 pi / 64 rad of azimuth
+    x = scipy.signal.lfilter([1.0], [1.0, -a], rng.standard_normal(n) * np.sqrt(1 - a**2))
+    f, pxx = scipy.signal.welch(x, fs=spr, nperseg=2**12, scaling="density")
+    nu = np.linspace(0.0, 8.0, 4001)
+    s = b / (np.pi * (b**2 + nu**2))  # unit variance, two-sided per rad/rev
+    ds = xr.Dataset({"flap_psd": ("omega", s, units.spectrum_attrs("rad", "per rev"))},
+                    coords={"omega": ("omega", nu, units.frequency_attrs("per rev"))})
+    g = apply_psd_convention(ds, "one-sided-hz")["flap_psd"]
+    for low, high in ((0.1, 0.3), (0.4, 0.6), (1.0, 1.5), (2.0, 3.0)):
+        band = (f > low) & (f < high)
+        model = np.interp(f[band], g["frequency"].values, g.values)
+        assert np.mean(pxx[band] / model) == pytest.approx(1.0, abs=0.05), (low, high)
 
 
 def test_two_sided_leaves_the_values_and_says_so():
@@ -143,3 +171,14 @@ def test_a_coordinate_without_attrs_takes_the_spectrum_frequency_unit():
     np.testing.assert_allclose(one["frequency"].values, omega[3:] / (2 * np.pi))
     assert one.attrs["units"] == "m2/Hz"
     assert "frequency_unit" not in da["omega"].attrs  # the input is not changed
+
+
+def test_only_bounds_of_a_dataarray_are_converted_with_it():
+    omega = np.linspace(0.0, 2.0, 3)
+    da = xr.DataArray(
+        np.ones(3), dims="omega", name="s", attrs=units.spectrum_attrs("m", "rad/s"),
+        coords={"omega": ("omega", omega, units.frequency_attrs("rad/s")),
+                "lower": ("omega", np.full(3, 0.5)), "period": ("omega", [1.0, 2.0, 3.0])})
+    one = to_one_sided_hz(da)
+    np.testing.assert_allclose(one["lower"].values, 4 * np.pi * 0.5)  # a bound: converted
+    np.testing.assert_array_equal(one["period"].values, [1.0, 2.0, 3.0])  # not a bound

@@ -458,7 +458,8 @@ def test_one_sided_hz_round_trip_preserves_variance():
     # piecewise-linear interpolant: trapezoid error O(df^2 S'') -> rel 1e-6
     assert back.variance() == pytest.approx(d.moment(0, cutoff=2 * np.pi * 20), rel=1e-6)
     da = d.to_dataarray(2 * np.pi * f)
-    np.testing.assert_allclose(to_one_sided_hz(da).values, g.values, rtol=1e-15)
+    # the same G = 2 S / k, rounded differently on the two paths (a few ulp)
+    np.testing.assert_allclose(to_one_sided_hz(da).values, g.values, rtol=1e-14)
 
 
 def test_cli_spectrum_writes_outputs(tmp_path):

@@ -35,7 +35,7 @@ def _at(da, method: str) -> float:
 
 
 #: The input spectrum's normalisation, in words (tables and figures say it).
-UNIT_INPUT = ("S_alpha(0) = 1 rad^2 per (rad/rev), two-sided (= 4 pi rad^2 per (cycle/rev) "
+UNIT_INPUT = ("S_alpha(0) = 1 rad^2 per (rad/rev), two-sided (= 2 rad^2 per (cycle/rev) "
               "one-sided): unit S(0), since the report's numerators are not legible and "
               "every method is linear in S_alpha")
 

@@ -66,7 +66,7 @@ def figure2(ds: xr.Dataset, input_note: str | None = None) -> Figure:
                           "report's numerators are not legible;\nevery method is linear in "
                           "S_alpha)")
     if ds["psd"].attrs.get("sides") == "one":
-        note += "; drawn one-sided per cycle/rev, G = 4 pi S (input G(0) = 4 pi)"
+        note += "; drawn one-sided per cycle/rev, G = 2 S (input G(0) = 2)"
     fig.suptitle(figure_title("Report Figure 2 with the exact answer", ds)
                  + f"\n{ds.attrs.get('equation', '')}\ninput {note}", fontsize=9)
     return fig

@@ -18,7 +18,10 @@ quantity's unit is kept (``Pa2/(rad s-1)`` becomes ``Pa2/Hz``). The Dataset's
 
 Azimuth time (``frequency_unit = "per rev"``) has no Hz unless the rotor speed
 is known: with ``rotor_speed`` (rad/s) the result is per Hz,
-``G(f) = 4 pi S_rev(2 pi f / Omega) / Omega``; without it, per cycle/rev.
+``G(f) = 4 pi S_rev(2 pi f / Omega) / Omega``; without it, per cycle/rev, and
+since an angular frequency of n rad per rad of azimuth is n cycles per rev
+(``cos(n psi)`` repeats n times a turn), ``f = nu`` and ``G(f) = 2 S_rev(f)``.
+In every case ``f = k omega`` and ``G = 2 S / k`` (:func:`cyclic_factor`).
 
 Example
 -------
@@ -44,7 +47,7 @@ from rotorrandom import units
 from rotorrandom.errors import InputError
 from rotorrandom.options import PsdConvention, check_option
 
-__all__ = ["PSD_CONVENTION_LABEL", "apply_psd_convention", "quantity_unit"]
+__all__ = ["PSD_CONVENTION_LABEL", "apply_psd_convention", "cyclic_factor", "quantity_unit"]
 
 #: What each convention is, in words (NetCDF ``psd_convention_description``, figures).
 PSD_CONVENTION_LABEL: dict[str, str] = {
@@ -101,6 +104,32 @@ def quantity_unit(da: xr.DataArray) -> str:
         raise InputError(f"{da.name}: units = {unit!r} is not a squared quantity's density")
     base = squared[:-1]
     return base[1:-1] if base.startswith("(") and base.endswith(")") else base
+
+
+def cyclic_factor(frequency_unit: str, rotor_speed: float | None = None) -> float:
+    """``k`` of the cyclic frequency ``f = k omega`` of the one-sided convention.
+
+    Parameters
+    ----------
+    frequency_unit : {"rad/s", "per rev"}
+        The two-sided spectrum's angular frequency unit.
+    rotor_speed : float, optional
+        Omega [rad/s]: a per-rev frequency goes to Hz (``k = Omega / 2 pi``); without
+        it to cycles/rev (``k = 1``: n rad per rad of azimuth is n cycles per rev).
+
+    Returns
+    -------
+    float
+        ``1 / 2 pi`` (rad/s to Hz), ``Omega / 2 pi`` or ``1``; then ``G = 2 S / k``.
+    """
+    if frequency_unit == "rad/s":
+        return 1.0 / (2.0 * np.pi)
+    if frequency_unit != "per rev":
+        raise InputError(
+            f"frequency_unit = {frequency_unit!r}: a one-sided conversion needs 'rad/s' or "
+            "'per rev'"
+        )
+    return 1.0 if rotor_speed is None else float(rotor_speed) / (2.0 * np.pi)
 
 
 def _frequency_dim(ds: xr.Dataset, name: str) -> str:
@@ -185,15 +214,21 @@ def apply_psd_convention(
 def _convert_array(
     da: xr.DataArray, convention: PsdConvention, rotor_speed: float | None
 ) -> xr.DataArray:
-    """A DataArray through the Dataset path; its bounds (coordinates along the frequency
-    in its own unit, e.g. ``lower``/``upper`` confidence limits) are converted with it."""
+    """A DataArray through the Dataset path; its bounds are converted with it.
+
+    Bounds are the coordinates along the frequency in the spectrum's own unit, or
+    named ``lower``/``upper`` (``*_lower``/``*_upper``) without a unit: confidence
+    limits. Any other coordinate (an index, a period) keeps its values.
+    """
     name = str(da.name) if da.name is not None else "psd"
     da = da.rename(name)
     dims = {d for d in da.dims if d in da.coords and "frequency_unit" in da[d].attrs}
     bounds = {
         str(c): da[c].copy(data=da[c].values).assign_attrs(da.attrs) for c in da.coords
         if c not in da.dims and set(da[c].dims) & (dims or set(da.dims))
-        and da[c].attrs.get("units", da.attrs.get("units")) == da.attrs.get("units")
+        and (da[c].attrs.get("units") == da.attrs.get("units")
+             or (str(c) in ("lower", "upper") or str(c).endswith(("_lower", "_upper")))
+             and "units" not in da[c].attrs)
     }
     ds = da.assign_coords(bounds).to_dataset()
     out = apply_psd_convention(ds, convention, rotor_speed=rotor_speed)
@@ -212,8 +247,11 @@ def _convert_dim(
         )
     ds = ds.sel({dim: ds[dim] >= 0})
     omega = ds[dim].values.astype(float)
-    # S over omega [per time unit] -> G over f: G = 4 pi S(omega) / scale, f = omega scale / 2 pi
-    scale = rotor_speed if (source == "per rev" and rotor_speed is not None) else 1.0
+    # f = k omega and G(f) = 2 S(omega) / k keep the variance (integral_0 G df =
+    # 2 integral_0 S d omega); k = 1 / 2 pi from rad/s to Hz, Omega / 2 pi from per rev
+    # to Hz, and 1 from per rev to cycles/rev (a frequency of n rad per rad of azimuth
+    # is n cycles per revolution: cos(n psi) repeats n times a turn)
+    k = cyclic_factor(source, rotor_speed)
     target = "Hz" if (source == "rad/s" or rotor_speed is not None) else "cycles/rev"
     for name in names:
         da = ds[name]
@@ -227,7 +265,7 @@ def _convert_dim(
         long_name = long_name.replace("two-sided", "one-sided")
         keep = {k: v for k, v in da.attrs.items()
                 if k not in ("units", "sides", "frequency_unit", "long_name", "quantity_unit")}
-        converted = da * (4.0 * np.pi / scale)
+        converted = da * (2.0 / k)
         converted.attrs = {**keep, **units.spectrum_attrs(qunit, target, sides="one",
                                                           long_name=long_name),
                            "quantity_unit": qunit}
@@ -238,6 +276,6 @@ def _convert_dim(
     new = _new_name(dim, ds)
     coord_attrs = {k: v for k, v in ds[dim].attrs.items()
                    if k not in ("units", "long_name", "frequency_unit")}
-    ds = ds.assign_coords({dim: (dim, omega * scale / (2.0 * np.pi),
+    ds = ds.assign_coords({dim: (dim, omega * k,
                                  {**coord_attrs, **units.frequency_attrs(target)})})
     return ds.rename({dim: new}) if new != dim else ds

@@ -15,7 +15,7 @@ from rotorrandom.options import FrequencyUnit, TailRule
 from rotorrandom.quantities import check_number
 from rotorrandom.spectra._checks import _frequency_label, _omega_array
 from rotorrandom.spectra.base import Spectrum, _DerivedSpectrum, _rational_moment
-from rotorrandom.spectra.conventions import apply_psd_convention
+from rotorrandom.spectra.conventions import apply_psd_convention, cyclic_factor
 from rotorrandom.spectra.filters import ShapingFilter, _series_state_space
 from rotorrandom.spectra.models import Tabulated
 
@@ -268,6 +268,11 @@ def response_spectrum(
 def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None) -> xr.DataArray:
     """One-sided PSD per cyclic frequency: ``G(f) = 4 pi S(2 pi f)`` for ``f >= 0``.
 
+    That is per Hz for a spectrum in rad/s. In azimuth time (per rev) the cyclic
+    frequency in cycles/rev equals the angular one (n rad per rad of azimuth is n
+    cycles per rev), so there ``G(f) = 2 S(f)``
+    (:func:`rotorrandom.spectra.conventions.cyclic_factor`). Before issue 16 the
+    per-rev branch used ``4 pi S(2 pi f)``, which put the frequency 2 pi too low.
     ``integral_0^inf G df = integral_-inf^inf S d omega``: the variance is kept.
     This is the convention of ``scipy.signal.welch`` (``scaling="density"``,
     one-sided), FLife's ``SpectralData`` and Nastran PSD tables (per Hz). Note that
@@ -291,8 +296,9 @@ def to_one_sided_hz(spectrum: Spectrum | xr.DataArray, frequency: object = None)
         if frequency is None:
             raise InputError("frequency is required when converting a Spectrum")
         f = _omega_array(frequency, "frequency").reshape(-1)
-        values = 4.0 * np.pi * spectrum(2.0 * np.pi * f)
         unit, qunit = spectrum.frequency_unit, spectrum.quantity_unit
+        k = cyclic_factor(unit)  # f = k omega, G = 2 S / k (spectra.conventions)
+        values = (2.0 / k) * spectrum(f / k)
     elif isinstance(spectrum, xr.DataArray):
         if spectrum.attrs.get("sides") != "two" or "omega" not in spectrum.dims:
             raise InputError("spectrum: a DataArray must be two-sided over 'omega'")
@@ -323,7 +329,8 @@ def from_one_sided_hz(
 ) -> Tabulated:
     """A :class:`Tabulated` two-sided omega spectrum from a one-sided table per Hz.
 
-    Inverse of :func:`to_one_sided_hz`: ``S(omega) = G(omega / 2 pi) / (4 pi)``.
+    Inverse of :func:`to_one_sided_hz`: ``S(omega) = G(omega / 2 pi) / (4 pi)`` per
+    Hz, and ``S(nu) = G(nu) / 2`` per cycle/rev (``frequency_unit="per rev"``).
 
     Parameters
     ----------
@@ -347,9 +354,10 @@ def from_one_sided_hz(
     if f.size and np.nanmin(f) < 0:
         raise InputError("frequency must be >= 0 for a one-sided table")
     g = np.asarray(values, dtype=float)
+    k = cyclic_factor(frequency_unit)
     return Tabulated(
-        2.0 * np.pi * f,
-        g / (4.0 * np.pi),
+        f / k,
+        g * k / 2.0,
         tail=tail,
         frequency_unit=frequency_unit,
         quantity_unit=quantity_unit,
