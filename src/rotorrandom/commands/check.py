@@ -20,8 +20,8 @@ def command(case: str, kind: str | None) -> None:
     domain objects are built, so what passes here runs. The case is printed back as
     TOML with every default filled in (keys left absent are shown as comments), a
     complete case file in itself: `rotorrandom check articulated > blade.toml` gives
-    a case to edit (the lines around the TOML are comments). Nothing is computed or written. Exit status 1 on
-    any problem.
+    a case to edit (the lines around the TOML are comments). Nothing is computed or
+    written. Exit status 1 on any problem.
     """
     from rotorrandom.cases.base import resolve_case
     from rotorrandom.cases.kinds import check_case, resolved_toml

@@ -227,8 +227,8 @@ def _convert_array(
         str(c): da[c].copy(data=da[c].values).assign_attrs(da.attrs) for c in da.coords
         if c not in da.dims and set(da[c].dims) & (dims or set(da.dims))
         and (da[c].attrs.get("units") == da.attrs.get("units")
-             or (str(c) in ("lower", "upper") or str(c).endswith(("_lower", "_upper")))
-             and "units" not in da[c].attrs)
+             or ((str(c) in ("lower", "upper") or str(c).endswith(("_lower", "_upper")))
+             and "units" not in da[c].attrs))
     }
     ds = da.assign_coords(bounds).to_dataset()
     out = apply_psd_convention(ds, convention, rotor_speed=rotor_speed)
