@@ -106,6 +106,7 @@ from rotorrandom.quantities import check_integer, check_number
 from rotorrandom.threads import one_blas_thread
 
 __all__ = [
+    "check_flight_theory",
     "forward_flight_matrices",
     "forward_flight_rms",
     "forward_flight_system",
@@ -346,8 +347,26 @@ def has_reverse_flow(model: Any, advance_ratio: float) -> bool:
     return bool(float(advance_ratio) * float(edges[-1]) > float(edges[0]))
 
 
-def _check_theory(theory: Any, input: Any, reverse_flow: Any) -> bool:
-    """The theory, input and reverse-flow words, and refusal of impossible combinations."""
+def check_flight_theory(theory: Any, input: Any, reverse_flow: Any) -> bool:
+    """The theory, input and reverse-flow words checked, and impossible combinations refused.
+
+    Parameters
+    ----------
+    theory : {"strip", "report"}
+    input : {"gust", "pitch"}
+    reverse_flow : bool
+
+    Returns
+    -------
+    bool
+        Whether reverse flow is treated (only strip theory has a reverse-flow region).
+
+    Raises
+    ------
+    InputError
+        An unknown word, a non-boolean ``reverse_flow``, or the report's theory with a
+        gust input.
+    """
     check_option("theory", theory, FlappingTheory)
     check_option("input", input, ForwardFlightInput)
     if not isinstance(reverse_flow, bool | np.bool_):
@@ -446,7 +465,7 @@ def forward_flight_system(
         ``theory``, ``reverse_flow``, an impossible combination of them, ``modes``,
         ``tolerance``, ``max_harmonics``, or a model without chord or rotor speed.
     """
-    reverse_flow = _check_theory(theory, input, reverse_flow)
+    reverse_flow = check_flight_theory(theory, input, reverse_flow)
     if modes is not None:
         MODES.check(modes)
     _check_model(model)
@@ -520,7 +539,7 @@ def forward_flight_matrices(
     InputError
         As :func:`forward_flight_system`.
     """
-    reverse_flow = _check_theory(theory, input, reverse_flow)
+    reverse_flow = check_flight_theory(theory, input, reverse_flow)
     _check_model(model)
     mu = ADVANCE_RATIO.check(advance_ratio)
     psi = np.asarray(azimuth, dtype=float).reshape(-1)

@@ -319,11 +319,11 @@ class ForwardFlightPoint(BladeSweepPoint):
     }
 
     def _check(self, case: BladeCaseFile) -> None:
-        from rotorrandom.blade.forward_flight import _check_theory
+        from rotorrandom.blade.forward_flight import check_flight_theory
 
         flight = case.flight
         if flight is not None:  # the blade's own refusal of impossible combinations
-            _check_theory(flight.theory, flight.input, flight.resolved_reverse_flow)
+            check_flight_theory(flight.theory, flight.input, flight.resolved_reverse_flow)
 
 
 class FatiguePoint(BladeSweepPoint):

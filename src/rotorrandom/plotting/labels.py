@@ -111,7 +111,7 @@ def add_per_rev_axis(ax, da: xr.DataArray, rotor_speed: float | None) -> None:
         return
     k = _TO_PER_REV[unit](float(rotor_speed))
     top = ax.secondary_xaxis("top", functions=(lambda x: x * k, lambda p: p / k))
-    top.set_xlabel("[per rev]", fontsize=8)
+    top.set_xlabel("omega / Omega [per rev]", fontsize=8)
 
 
 def limit_decades(ax, decades: float = 8.0) -> None:

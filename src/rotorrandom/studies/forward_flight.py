@@ -42,7 +42,7 @@ from rotorrandom.spectra.base import ScaledSpectrum
 from rotorrandom.spectra.rice import correlated_upcrossing_rate
 from rotorrandom.studies.bending import PSD_POINTS, BladeCaseLike, read_blade_case
 
-__all__ = ["LEVELS", "forward_flight_study"]
+__all__ = ["LEVELS", "flight_settings", "forward_flight_study"]
 
 #: Levels of the level-crossing rates, multiples of the time-averaged RMS (as hover).
 LEVELS = (1.0, 2.0, 3.0)
@@ -81,7 +81,29 @@ def _with_stress(system: PeriodicSystem, model: Any) -> PeriodicSystem:
                           input_names=system.input_names, output_names=names)
 
 
-def _settings(schema: Any, advance_ratio, theory, reverse_flow, input, azimuth_steps):
+def flight_settings(
+    schema: Any,
+    advance_ratio: float | None,
+    theory: str | None,
+    reverse_flow: bool | None,
+    input: str | None,
+    azimuth_steps: int | None,
+) -> tuple[float, str, bool, str, int]:
+    """The forward-flight settings of a run: the case's ``[flight]`` overridden by options.
+
+    Parameters
+    ----------
+    schema : BladeCaseFile
+        The validated case (its ``flight`` table may be absent).
+    advance_ratio, theory, reverse_flow, input, azimuth_steps : optional
+        Command-line values; None takes the case's (an absent ``[flight]`` needs an
+        advance ratio).
+
+    Returns
+    -------
+    (mu, theory, reverse_flow, input, azimuth_steps)
+        ``reverse_flow`` resolved for the theory (:class:`~rotorrandom.cases.flight.FlightCase`).
+    """
     flight = schema.flight
     if advance_ratio is None and flight is None:
         raise InputError(
@@ -155,7 +177,7 @@ def forward_flight_study(
     from rotorrandom.blade.definition import ELEMENTS
 
     schema = read_blade_case(case)
-    mu, theory, reverse, kind, steps = _settings(
+    mu, theory, reverse, kind, steps = flight_settings(
         schema, advance_ratio, theory, reverse_flow, input, azimuth_steps
     )
     if schema.gust.correlation != "full":

@@ -494,9 +494,9 @@ def time_series_study(
     elif mu is None:
         system, channels = _hover_bending(blade_model, loads)
     else:
-        from rotorrandom.studies.forward_flight import _settings
+        from rotorrandom.studies.forward_flight import flight_settings
 
-        mu, theory, reverse, input_kind, _ = _settings(schema, mu, None, None, None, None)
+        mu, theory, reverse, input_kind, _ = flight_settings(schema, mu, None, None, None, None)
         settings = {"advance_ratio": mu, "theory": theory, "reverse_flow": reverse,
                     "input": input_kind}
         system, channels = _forward_flight_bending(blade_model, gust, settings)
