@@ -261,6 +261,17 @@ def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
               <= SAMPLING_TOLERANCE * np.abs(mean)).all()),
         fine_steps,
     )
+    if needed <= steps:
+        # the continuous P is resolved at this sampling: the difference is not aliasing
+        raise InputError(
+            f"steps_per_rev = {steps}: the variance of the exact discretisation, averaged over "
+            f"its {steps} azimuths, differs from the periodic Lyapunov solution by "
+            f"{error.max():.3g} (relative; output {int(np.argmax(error))}), although "
+            f"{needed} samples per rev resolve the periodic variance: not aliasing, so a "
+            "finer step does not help; seen on stiff blades in forward flight (the "
+            "20-element articulated blade at mu = 0.3); allowed is a system whose "
+            f"discretisation keeps its variance to {SAMPLING_TOLERANCE:g}: fewer elements"
+        )
     raise InputError(
         f"steps_per_rev = {steps}: the variance averaged over {steps} sampled azimuths differs "
         f"from its time average over the revolution by {error.max():.3g} (relative; the "

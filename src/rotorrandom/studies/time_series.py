@@ -426,8 +426,6 @@ def time_series_study(
         would alias by more than :data:`ALIAS_TOLERANCE` in the case's PSD band
         (:func:`alias_error`) is refused, as is one that misrepresents a periodic
         system's time-averaged variance (:func:`rotorrandom.simulation.simulate`).
-        The default is doubled until the latter check passes too (the stiff
-        20-element blade in forward flight needs 1024 where the spectra need 512).
     elements : int, optional
         Rigid elements (default :attr:`BladeCaseFile.bending_elements`).
 
@@ -505,7 +503,6 @@ def time_series_study(
     system = PeriodicSystem(system.a, system.b, system.c, output_names=names)
 
     band = float(schema.bending.omega_max_per_rev)
-    steps_per_rev_given = steps_per_rev
     if steps_per_rev is None:
         steps_per_rev = needed_steps(system, band)
         error = alias_error(system, steps_per_rev, band)
@@ -524,31 +521,19 @@ def time_series_study(
                 f"allowed is steps_per_rev >= {needed_steps(system, band)} for this case "
                 f"(aliasing <= {ALIAS_TOLERANCE:g})"
             )
-    automatic = steps_per_rev_given is None
-    while True:
-        samples = revolutions * steps_per_rev
-        outputs, states = system.n_outputs, system.n_states
-        nbytes = 8.0 * realizations * (3 * samples * outputs
-                                       + 3 * min(50, revolutions) * steps_per_rev * states)
-        require_memory(
-            f"revolutions = {revolutions}, realizations = {realizations}, steps_per_rev = "
-            f"{steps_per_rev}", nbytes,
-            f"{realizations} x {samples} samples x {outputs} channels, 3 copies of 8 bytes; use "
-            "fewer revolutions, realisations or elements",
-        )
-        try:
-            sim = simulate(system, revolutions=revolutions, realizations=realizations,
-                           steps_per_rev=steps_per_rev, rng=seed, store_records=True,
-                           segment_revolutions=min(SEGMENT_REVOLUTIONS, revolutions))
-            break
-        except InputError as exc:
-            # the ensemble's own check (issue 15): its sampled periodic variance must
-            # equal the time average; a stiff blade (modes far above the band, reverse
-            # flow) may need a finer step than the spectra do: twice, up to the last choice
-            if not (automatic and str(exc).startswith("steps_per_rev = ")
-                    and steps_per_rev < STEP_CHOICES[-1]):
-                raise
-            steps_per_rev *= 2
+    samples = revolutions * steps_per_rev
+    outputs, states = system.n_outputs, system.n_states
+    nbytes = 8.0 * realizations * (3 * samples * outputs
+                                   + 3 * min(50, revolutions) * steps_per_rev * states)
+    require_memory(
+        f"revolutions = {revolutions}, realizations = {realizations}, steps_per_rev = "
+        f"{steps_per_rev}", nbytes,
+        f"{realizations} x {samples} samples x {outputs} channels, 3 copies of 8 bytes; use "
+        "fewer revolutions, realisations or elements",
+    )
+    sim = simulate(system, revolutions=revolutions, realizations=realizations,
+                   steps_per_rev=steps_per_rev, rng=seed, store_records=True,
+                   segment_revolutions=min(SEGMENT_REVOLUTIONS, revolutions))
     record = np.asarray(sim["record"].values)  # (realization, time, output)
     exact_var = np.asarray(sim["exact_variance_by_azimuth"].values).mean(axis=0)
     simulated_var = np.mean(record**2, axis=(0, 1))
