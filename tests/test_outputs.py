@@ -325,7 +325,7 @@ def test_summary_page_is_static_and_links_only_its_files(outputs, name):
                 assert f"<td>{var}</td>" in text, f"{path.name}: {var} not on the page"
 
 
-@pytest.mark.parametrize("name", ["bending", "fatigue", "figure2", "analyze", "sweep", "simulate"])
+@pytest.mark.parametrize("name", list(RUNS))
 def test_summary_page_renders_in_chromium_with_every_image(outputs, name, tmp_path):
     from browser import render, screenshot
 

@@ -70,3 +70,18 @@ def test_page_is_static_escaped_and_lists_units(tmp_path):
     assert ".hidden" not in text
     assert "No case file" in text
     assert "@media print" in text
+
+
+def test_the_browser_probe_sees_a_missing_image_and_a_blank_page(tmp_path):
+    """The checks of tests/test_outputs.py can fail: a broken image and a blank page."""
+    from browser import render, screenshot
+
+    page = tmp_path / "page.html"
+    page.write_text('<!DOCTYPE html><html><body><img src="missing.png"></body></html>')
+    seen = render(page)
+    assert seen.images == 1
+    assert seen.broken == ["missing.png"]
+    blank = tmp_path / "blank.html"
+    blank.write_text("<!DOCTYPE html><html><body></body></html>")
+    shot = screenshot(blank, tmp_path / "blank.png", width=400, height=300)
+    assert np.mean(np.any(shot[..., :3] < 0.8, axis=-1)) < 0.001
