@@ -230,6 +230,30 @@ def test_simulate_accepts_the_steps_it_asks_for():
     assert float(ds.exact_variance_by_azimuth[:, 0].mean()) == pytest.approx(exact, rel=1e-3)
 
 
+def test_simulate_warns_when_the_difference_is_not_aliasing(monkeypatch):
+    """A discretised variance 0.2 % off a periodic variance that its own azimuths resolve
+    (seen at the outermost joint of the 20-element blade in forward flight: rounding in
+    the discrete periodic Lyapunov solution) is said by a warning, not refused. Made
+    here by scaling the continuous solution the check compares with by 1.002."""
+    import rotorrandom.simulation.ensemble as ensemble
+    from rotorrandom import FlappingEquation
+    from rotorrandom.errors import RotorRandomWarning
+    from rotorrandom.spectra import FirstOrder
+
+    real = ensemble.covariance
+
+    def scaled(system, **kwargs):
+        out = real(system, **kwargs)
+        return out.assign(mean_output_variance=out["mean_output_variance"] * 1.002,
+                          output_variance=out["output_variance"] * 1.002)
+
+    monkeypatch.setattr(ensemble, "covariance", scaled)
+    eq = FlappingEquation.from_rotor(4.0, 0.3)
+    with pytest.warns(RotorRandomWarning, match="not aliasing"):
+        ensemble.simulate(eq, [FirstOrder(bandwidth=0.5)], revolutions=16, realizations=2,
+                          steps_per_rev=64, rng=1)
+
+
 @pytest.mark.parametrize("method", ["constant", "report"])
 def test_approximate_flapping_methods_warn_beyond_the_floquet_boundary(method):
     """eq. 3.1.1 at Lock number 4 loses stability at mu = 2.7435 (Floquet); at 2.9 the

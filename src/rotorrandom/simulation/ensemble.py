@@ -33,6 +33,7 @@ finish (their statistics are combined in block order).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -43,7 +44,7 @@ import xarray as xr
 from tqdm.auto import tqdm
 
 from rotorrandom import units
-from rotorrandom.errors import InputError
+from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.periodic import as_periodic_system, covariance, discretize
 from rotorrandom.periodic.floquet import require_stable_multipliers
 from rotorrandom.periodic.propagation import prefix_sequence
@@ -237,7 +238,11 @@ def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
     with ``P_0`` from :func:`rotorrandom.periodic.covariance` on a fine grid; when
     they differ by more than :data:`SAMPLING_TOLERANCE` the estimate would be of
     another quantity (0.33 and 0.86 against 0.74 at N = 1, 2 for eq. 3.1.1; issue
-    15), so the call is refused with the smallest power of two that suffices. A
+    15), so the call is refused with the smallest power of two that suffices. When
+    the fine P subsampled at N already averages to ``P_0`` (no aliasing) but the
+    discrete solution still differs, the difference is rounding in the discrete
+    periodic Lyapunov solution of a stiff system, and a
+    :class:`~rotorrandom.errors.RotorRandomWarning` says how large it is. A
     constant system has a constant P, and any N is accepted.
     """
     if system.is_constant:
@@ -262,16 +267,23 @@ def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
         fine_steps,
     )
     if needed <= steps:
-        # the continuous P is resolved at this sampling: the difference is not aliasing
-        raise InputError(
-            f"steps_per_rev = {steps}: the variance of the exact discretisation, averaged over "
-            f"its {steps} azimuths, differs from the periodic Lyapunov solution by "
-            f"{error.max():.3g} (relative; output {int(np.argmax(error))}), although "
-            f"{needed} samples per rev resolve the periodic variance: not aliasing, so a "
-            "finer step does not help; seen on stiff blades in forward flight (the "
-            "20-element articulated blade at mu = 0.3); allowed is a system whose "
-            f"discretisation keeps its variance to {SAMPLING_TOLERANCE:g}: fewer elements"
+        # the continuous P is resolved at this sampling, so the difference is not
+        # aliasing: rounding in the discrete periodic Lyapunov solution of a stiff
+        # system (the 20-element articulated blade at mu = 0.3: 1.5e-3 to 1.9e-3 at the
+        # outermost joint's moment, which wanders with the step, 256 to 2048, instead of
+        # converging; deflections agree to 1e-12). Said, not refused.
+        worst = int(np.argmax(error))
+        names = list(getattr(system, "output_names", []))
+        label = names[worst] if worst < len(names) else f"output {worst}"
+        warnings.warn(
+            f"steps_per_rev = {steps}: the exact discretisation's variance of {label} "
+            f"differs from the periodic Lyapunov solution by {error.max():.3g} (relative), "
+            f"more than {SAMPLING_TOLERANCE:g}; not aliasing ({needed} samples per rev "
+            "resolve the periodic variance) but rounding in the discrete solution of a stiff "
+            "system; the records are exact to that, and so is their 'exact' variance",
+            RotorRandomWarning, stacklevel=3,
         )
+        return
     raise InputError(
         f"steps_per_rev = {steps}: the variance averaged over {steps} sampled azimuths differs "
         f"from its time average over the revolution by {error.max():.3g} (relative; the "
