@@ -11,7 +11,10 @@ import click
 
 from rotorrandom.commands.staging import final_folder, stage_output
 
-__all__ = ["blade_case_argument", "echo_written", "elements_option", "out_option", "user_errors"]
+__all__ = [
+    "blade_case_argument", "echo_written", "elements_option", "out_option", "user_errors",
+    "write_results",
+]
 
 
 @contextlib.contextmanager
@@ -48,6 +51,28 @@ def echo_written(out: Path) -> None:
     if final != Path(out):  # staged: the group adds the run's page when the command succeeds
         written = sorted({*written, "summary.html"})
     click.echo(f"wrote {', '.join(written)} to {final}")
+
+
+def write_results(out: Path, datasets: dict, figures: dict) -> None:
+    """Write a command's NetCDF files and figures into ``out``, then list what is there.
+
+    Parameters
+    ----------
+    out : Path
+        The ``--out`` (staging) folder; created if needed.
+    datasets : dict of str to xarray.Dataset
+        File name -> result (:func:`rotorrandom.results.save_dataset`).
+    figures : dict of str to matplotlib.figure.Figure
+        File name -> figure (:func:`rotorrandom.results.save_figure`).
+    """
+    from rotorrandom.results import save_dataset, save_figure
+
+    out.mkdir(parents=True, exist_ok=True)
+    for name, ds in datasets.items():
+        save_dataset(ds, out / name)
+    for name, fig in figures.items():
+        save_figure(fig, out / name)
+    echo_written(out)
 
 
 def out_option(help_text: str = "Folder for the PNG and NetCDF files.") -> Callable:

@@ -29,7 +29,7 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
     error in RMS deflection and stress along the blade, against the exact admittance
     result (eq. 4.2.5). CASE: a TOML file, or "articulated" / "hingeless".
     """
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.plotting.bending import (
         ROUNDING,
@@ -37,7 +37,6 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
         approximation_label,
     )
     from rotorrandom.plotting.labels import figure_title
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.studies.approximations import approximations_study
 
     with user_errors():
@@ -76,7 +75,5 @@ def command(case: str, out: Path, elements: int | None, max_modes: int | None) -
          Column("spectral error", "1", ".2e")],
         rows, notes,
     ), out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(study, out / "approximations.nc")
-    save_figure(approximation_errors(study), out / "approximations.png")
-    echo_written(out)
+    write_results(out, {"approximations.nc": study},
+                  {"approximations.png": approximation_errors(study)})

@@ -77,7 +77,7 @@ def command(
     [flight] table or --advance-ratio the blade is in forward flight (RMS over span
     and azimuth, crossing rates, time-averaged PSDs).
     """
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.studies.bending import read_blade_case
 
     with user_errors():
@@ -97,7 +97,6 @@ def command(
 
     from rotorrandom.commands.output import Column, Table, emit_table, rate_columns
     from rotorrandom.plotting import bending as plots
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.bending import bending_study
 
@@ -131,16 +130,11 @@ def command(
           zero[j] * per_rev) for j in range(study.sizes["station"])],
         notes,
     ), out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(study, out / "bending.nc")
-    figures = {
+    write_results(out, {"bending.nc": study}, {
         "bending_rms.png": plots.rms_along_blade(study),
         "bending_psd.png": plots.psd_at_stations(study),
         "bending_modes.png": plots.mode_contributions(study),
-    }
-    for name, fig in figures.items():
-        save_figure(fig, out / name)
-    echo_written(out)
+    })
 
 
 def _forward_flight(
@@ -156,11 +150,10 @@ def _forward_flight(
     """The forward-flight branch: one study, a table, figures and the NetCDF file."""
     import numpy as np
 
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.commands.output import Column, Table, emit_table, rate_columns
     from rotorrandom.plotting import forward_flight as plots
     from rotorrandom.plotting.labels import figure_title
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.forward_flight import forward_flight_study
 
@@ -203,15 +196,10 @@ def _forward_flight(
          f"modes, {attrs['psd_harmonics']} harmonics; crossing rates: time averages of the "
          "cyclostationary Rice rate (per rev = per s x 2 pi / Omega)"],
     ), out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(study, out / "forward_flight.nc")
-    figures = {
+    write_results(out, {"forward_flight.nc": study}, {
         "forward_flight_disk.png": plots.rms_disk(study),
         "forward_flight_rms.png": plots.rms_along_blade(study),
         "forward_flight_azimuth.png": plots.rms_against_azimuth(study),
         "forward_flight_psd.png": plots.psd_at_joints(study),
         "forward_flight_crossings.png": plots.crossing_rates(study),
-    }
-    for name, fig in figures.items():
-        save_figure(fig, out / name)
-    echo_written(out)
+    })

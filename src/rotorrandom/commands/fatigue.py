@@ -30,11 +30,10 @@ _LABELS = {"azimuth_resolved": "(b) azimuth", "crossing_bound": "(b') bound",
 def command(case: str, out: Path, elements: int | None, advance_ratio: float | None,
             realizations: int | None, psd_convention: str) -> None:
     """Fatigue of the blade in CASE (default: articulated) from its [fatigue] table."""
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.commands.output import Column, Table, emit_table, rate_columns
     from rotorrandom.plotting import fatigue as plots
     from rotorrandom.plotting.labels import figure_title
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.fatigue import fatigue_study
 
@@ -87,13 +86,8 @@ def command(case: str, out: Path, elements: int | None, advance_ratio: float | N
          for j in range(study.sizes["joint"])],
         notes,
     ), out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(study, out / "fatigue.nc")
-    figures = {
+    write_results(out, {"fatigue.nc": study}, {
         "fatigue_damage.png": plots.damage_along_span(study),
         "fatigue_psd.png": plots.psd_sensitivity(study),
         "fatigue_extremes.png": plots.extreme_distribution(study),
-    }
-    for name, fig in figures.items():
-        save_figure(fig, out / name)
-    echo_written(out)
+    })

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from rotorrandom.commands._common import echo_written, out_option, user_errors
+from rotorrandom.commands._common import out_option, user_errors, write_results
 from rotorrandom.commands.output import psd_convention_option
 
 __all__ = ["command"]
@@ -127,7 +127,6 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
     """
     from rotorrandom.flapping.figure2 import advance_ratio_comparison, figure2_dataset
     from rotorrandom.plotting import flapping as plots
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra import FirstOrder
     from rotorrandom.spectra.conventions import apply_psd_convention
 
@@ -143,10 +142,8 @@ def command(out: Path, simulation: bool, realizations: int, revolutions: int,
                                          points=sweep_points, progress=progress)
         sweep = apply_psd_convention(sweep, psd_convention)  # no spectra: says which, only
     _sweep_tables(sweep, bandwidth, out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(ds, out / "figure2.nc")
-    save_dataset(sweep, out / "advance_ratio_sweep.nc")
-    save_figure(plots.figure2(ds), out / "figure2.png")
-    save_figure(plots.advance_ratio_sweep(sweep), out / "advance_ratio_sweep.png")
     click.echo("")
-    echo_written(out)
+    write_results(out, {"figure2.nc": ds, "advance_ratio_sweep.nc": sweep}, {
+        "figure2.png": plots.figure2(ds),
+        "advance_ratio_sweep.png": plots.advance_ratio_sweep(sweep),
+    })

@@ -26,11 +26,10 @@ def command(case: str, out: Path, realizations: int | None, psd_convention: str)
     """
     import numpy as np
 
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.plotting import manoeuvre as plots
     from rotorrandom.plotting.labels import figure_title
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.spectra.conventions import apply_psd_convention
     from rotorrandom.studies.manoeuvre import manoeuvre_study
 
@@ -92,9 +91,8 @@ def command(case: str, out: Path, realizations: int | None, psd_convention: str)
          for level in ds["level"].values],
         notes,
     ), out)
-    save_dataset(ds, out / "manoeuvre.nc")
-    save_figure(plots.variance_history(ds), out / "manoeuvre_variance.png")
-    save_figure(plots.evolutionary_figure(ds), out / "manoeuvre_spectrum.png")
+    figures = {"manoeuvre_variance.png": plots.variance_history(ds),
+               "manoeuvre_spectrum.png": plots.evolutionary_figure(ds)}
     if "estimated_psd" in ds:
-        save_figure(plots.estimate_figure(ds), out / "manoeuvre_estimate.png")
-    echo_written(out)
+        figures["manoeuvre_estimate.png"] = plots.estimate_figure(ds)
+    write_results(out, {"manoeuvre.nc": ds}, figures)

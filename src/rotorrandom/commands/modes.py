@@ -24,11 +24,10 @@ __all__ = ["command"]
 def command(case: str, out: Path, elements: int | None, modes: int | None,
             max_speed_ratio: float | None, speeds: int | None) -> None:
     """Modes of the blade in CASE (a TOML file; default: the packaged articulated case)."""
-    from rotorrandom.commands._common import echo_written, user_errors
+    from rotorrandom.commands._common import user_errors, write_results
     from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.plotting import modes as plots
     from rotorrandom.plotting.labels import figure_title
-    from rotorrandom.results import save_dataset, save_figure
     from rotorrandom.studies.modes import modes_study
 
     with user_errors():
@@ -55,8 +54,7 @@ def command(case: str, out: Path, elements: int | None, modes: int | None,
          "4.3); damping ratio: complex modes with the aerodynamic damping (Section 4.4), "
          "zeta = -Re lambda / |lambda|"],
     ), out)
-    out.mkdir(parents=True, exist_ok=True)
-    save_dataset(study, out / "modes.nc")
-    save_figure(plots.mode_shapes(study), out / "mode_shapes.png")
-    save_figure(plots.fan_diagram(study), out / "fan_diagram.png")
-    echo_written(out)
+    write_results(out, {"modes.nc": study}, {
+        "mode_shapes.png": plots.mode_shapes(study),
+        "fan_diagram.png": plots.fan_diagram(study),
+    })
