@@ -34,8 +34,8 @@ __all__ = ["command"]
 @click.option("--seed", type=int, default=1967, show_default=True, help="Seed of the records.")
 @click.option("--steps-per-rev", type=int, default=None,
               help="Samples per revolution [default: the smallest power of two >= 32 whose "
-              "Nyquist frequency lies above every blade mode that matters]; one that would "
-              "alias is refused.")
+              "records' spectra alias by at most 2 % up to the case's [bending] "
+              "omega_max_per_rev]; one that would alias more is refused.")
 @elements_option("Rigid elements [default: the case's [bending] or [blade] value].")
 @click.option("--advance-ratio", type=float, default=None,
               help="Forward flight at this advance ratio mu [default: the case's [flight], "

@@ -57,8 +57,6 @@ PSD_CONVENTION_LABEL: dict[str, str] = {
     "without a rotor speed); variance = integral over f >= 0",
 }
 
-# frequency_unit of a two-sided spectrum -> the one-sided unit without a rotor speed
-_CYCLIC = {"rad/s": "Hz", "per rev": "cycles/rev"}
 
 
 def quantity_unit(da: xr.DataArray) -> str:
@@ -240,18 +238,16 @@ def _convert_dim(
 ) -> xr.Dataset:
     """One-sided per cyclic frequency along ``dim`` for the spectra ``names``."""
     source = str(ds[dim].attrs["frequency_unit"])
-    if source not in _CYCLIC:
-        raise InputError(
-            f"{dim}: frequency_unit = {source!r}: a one-sided conversion needs 'rad/s' or "
-            "'per rev'"
-        )
-    ds = ds.sel({dim: ds[dim] >= 0})
-    omega = ds[dim].values.astype(float)
     # f = k omega and G(f) = 2 S(omega) / k keep the variance (integral_0 G df =
     # 2 integral_0 S d omega); k = 1 / 2 pi from rad/s to Hz, Omega / 2 pi from per rev
     # to Hz, and 1 from per rev to cycles/rev (a frequency of n rad per rad of azimuth
     # is n cycles per revolution: cos(n psi) repeats n times a turn)
-    k = cyclic_factor(source, rotor_speed)
+    try:
+        k = cyclic_factor(source, rotor_speed)
+    except InputError as exc:
+        raise InputError(f"{dim}: {exc}") from None
+    ds = ds.sel({dim: ds[dim] >= 0})
+    omega = ds[dim].values.astype(float)
     target = "Hz" if (source == "rad/s" or rotor_speed is not None) else "cycles/rev"
     for name in names:
         da = ds[name]
@@ -263,19 +259,18 @@ def _convert_dim(
         qunit = quantity_unit(da)
         long_name = str(da.attrs.get("long_name", "spectral density")).split(" [")[0]
         long_name = long_name.replace("two-sided", "one-sided")
-        keep = {k: v for k, v in da.attrs.items()
-                if k not in ("units", "sides", "frequency_unit", "long_name", "quantity_unit")}
+        keep = {key: value for key, value in da.attrs.items()
+                if key not in ("units", "sides", "frequency_unit", "long_name", "quantity_unit")}
         converted = da * (2.0 / k)
         converted.attrs = {**keep, **units.spectrum_attrs(qunit, target, sides="one",
-                                                          long_name=long_name),
-                           "quantity_unit": qunit}
+                                                          long_name=long_name)}
         if name in ds.coords:  # the bounds of a spectrum, held as its coordinates
             ds = ds.assign_coords({name: converted})
         else:
             ds[name] = converted
     new = _new_name(dim, ds)
-    coord_attrs = {k: v for k, v in ds[dim].attrs.items()
-                   if k not in ("units", "long_name", "frequency_unit")}
+    coord_attrs = {key: value for key, value in ds[dim].attrs.items()
+                   if key not in ("units", "long_name", "frequency_unit")}
     ds = ds.assign_coords({dim: (dim, omega * k,
                                  {**coord_attrs, **units.frequency_attrs(target)})})
     return ds.rename({dim: new}) if new != dim else ds
