@@ -336,6 +336,9 @@ def test_summary_page_renders_in_chromium_with_every_image(outputs, name, tmp_pa
     assert seen.images == len(list(out.rglob("*.png")))
     shot = screenshot(page, tmp_path / "shot.png")
     rgb = shot[..., :3]
-    ink = np.mean(np.any(rgb < 0.8, axis=-1))  # share of pixels that are not near white
+    # share of pixels that are not near white: a blank page has none (tests/test_summary.py
+    # measures < 0.1 %), a page of tables and figures several percent; 2 % and a pixel
+    # spread of 0.05 leave a wide margin on both sides
+    ink = np.mean(np.any(rgb < 0.8, axis=-1))
     assert ink > 0.02, f"the screenshot is blank ({ink:.3%} ink)"
     assert float(rgb.std()) > 0.05
