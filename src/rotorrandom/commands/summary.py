@@ -150,12 +150,15 @@ def _netcdf_html(path: Path, name: str) -> str:
 
 
 def _size(path: Path) -> str:
-    size = path.stat().st_size
-    for unit in ("B", "kB", "MB", "GB"):
-        if size < 1024 or unit == "GB":
-            return f"{size:.0f} {unit}" if unit == "B" else f"{size:.1f} {unit}"
+    """The file's size in B, kB, MB or GB (powers of 1024)."""
+    size = float(path.stat().st_size)
+    if size < 1024:
+        return f"{size:.0f} B"
+    for unit in ("kB", "MB", "GB"):
         size /= 1024
-    return f"{size} B"
+        if size < 1024 or unit == "GB":
+            break
+    return f"{size:.1f} {unit}"
 
 
 def summary_html(
