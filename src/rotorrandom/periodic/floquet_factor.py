@@ -67,6 +67,7 @@ import scipy.fft
 
 from rotorrandom.errors import ConvergenceError
 from rotorrandom.periodic.cache import memo
+from rotorrandom.periodic.decoupling import DecouplingError, decoupled_factors
 from rotorrandom.periodic.propagation import default_substeps_per_rev, interval_maps
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.threads import one_blas_thread
@@ -115,6 +116,10 @@ _COEFF_FLOOR = 1e-14
 #: coefficient, the sum of the dropped harmonics' magnitudes above the noise floor: a
 #: bound); results agree with the Hill route to 1e-13 to 1e-11 (tests).
 MODAL_TOL = 1e-11
+#: Magnus sub-steps per revolution above which the monodromy is left to the slow-fast
+#: decoupling (:mod:`~rotorrandom.periodic.decoupling`): a system whose highest mode is
+#: above about 300/rev (the rigid-element blade from about 10 elements).
+STIFF_SUBSTEPS = 2048
 #: Largest number of azimuth samples M of the factorisation.
 MAX_SAMPLES = 4096
 #: Bytes of complex work arrays per batch of frequencies.
@@ -209,8 +214,31 @@ def floquet_factors(system: Any, samples: int | None = None) -> FloquetFactors:
 
 
 def _factorise(system: Any, M: int) -> FloquetFactors:
-    n = system.n_states
     total = default_substeps_per_rev(system)
+    if total > STIFF_SUBSTEPS and system._functions is None:
+        try:
+            return _decoupled(system, M)
+        except DecouplingError:
+            pass  # the Magnus monodromy below, at the cost of the highest mode
+    return _magnus_factors(system, M, total)
+
+
+def _decoupled(system: Any, M: int) -> FloquetFactors:
+    """The factorisation by slow-fast decoupling (:mod:`~rotorrandom.periodic.decoupling`)."""
+    d = decoupled_factors(system.a, M)
+    psi0 = d.psi[0]
+    condition = float(np.linalg.cond(psi0))
+    if not np.isfinite(condition) or condition > COND_LIMIT:
+        raise DecouplingError(f"eigenvector condition number {condition:.3g} > {COND_LIMIT:g}")
+    return FloquetFactors(
+        d.exponents, np.exp(2 * np.pi * d.exponents), d.psi, np.linalg.inv(d.psi),
+        d.samples, condition, d.residual, d.substeps,
+    )
+
+
+def _magnus_factors(system: Any, M: int, total: int) -> FloquetFactors:
+    """The factorisation from the Magnus monodromy (module docstring)."""
+    n = system.n_states
     t = 2 * np.pi * np.arange(M) / M
     edges = np.append(t, 2 * np.pi)
     maps = interval_maps(system, edges[:-1], edges[1:], max(2, -(-total // M)), noise=False)
@@ -259,7 +287,7 @@ def _factorise(system: Any, M: int) -> FloquetFactors:
                 f"the periodic Floquet modes are not resolved by {M} azimuths (energy "
                 f"{tail:.2g} above harmonic {M // 4})"
             )
-        return _factorise(system, 2 * M)
+        return _magnus_factors(system, 2 * M, total)
     return FloquetFactors(
         exponents, mult, psi, np.linalg.inv(psi), M, condition, residual,
         maps.substeps * M,

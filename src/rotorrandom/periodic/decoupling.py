@@ -1,0 +1,437 @@
+"""The Floquet factorisation of a stiff periodic system by slow-fast decoupling.
+
+The rigid-element blade in forward flight is ``x' = (A_0 + E(t)) x`` with a constant
+part whose highest modes lie at thousands per rev (2300/rev at 20 elements, 18 000/rev
+at 40) and a periodic part E of norm about 1-5 with harmonics up to K (14 at
+mu = 0.3, 45 at mu = 0.8 with reverse flow). Every time-stepping route to the
+monodromy steps at the highest mode (h |A| < pi for the Magnus series), so its cost
+grows with it. This module never steps at a mode that is far from the rest.
+
+In the eigen-coordinates of A_0 (``A_0 = V Lambda V^-1``, ``F(t) = V^-1 E(t) V``) the
+modes are grouped into clusters: modes whose frequencies ``Im lambda`` lie within
+``K + gap`` of each other (a gap of at least 8 times the periodic part's norm) share
+a cluster. A periodic near-identity change of coordinates ``zeta = (I + S(t)) eta``
+with S zero on the clusters' diagonal blocks makes the system block diagonal:
+
+    eta' = D(t) eta,    D = Lambda + [F (I + S)]_bd,
+
+where S solves the periodic Riccati-type equation (the off-block part of
+``T' = (Lambda + F) T - T D`` with ``T = I + S``)::
+
+    S' = Lambda S - S Lambda + [F (I + S)]_ob - S [F (I + S)]_bd ,
+
+harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
+different clusters, iterated to a fixed point on M azimuths (FFT). Every divisor is
+at least the gap, so the iteration contracts by about ``2 |F| / gap`` per pass
+(the block decoupling of periodic systems; Bittanti & Colaneri 2009, *Periodic
+Systems*, ch. 1.2 for the Floquet-Lyapunov transformation; the same construction as
+the Lyapunov-Perron / averaging transformation of a fast oscillator, e.g.
+Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear Dynamical
+Systems*, ch. 2, here solved exactly rather than to one order).
+
+Each cluster's block is then a small system whose frequencies lie within
+``(K + gap) x (cluster size)`` of its centre ``i w_c`` (an integer): after the shift
+``eta_c = exp(i w_c t) y_c`` it is integrated by the fourth-order Magnus step at a
+step set by its own norm, not by the highest mode (a single-mode cluster is solved
+in closed form: its exponent is the mean of ``D_ii`` and its periodic factor
+``exp(int (D_ii - mean))``). The factorisation of the whole system is
+
+    Psi(t) = V (I + S(t)) blockdiag(Y_c(t)),
+
+with ``Y_c`` the periodic modes of cluster c. It is accepted when the residual of the
+Floquet equation ``Psi' = A Psi - Psi Lambda`` (spectral derivative on the grid) is
+below :data:`RESIDUAL_TOL` relative to ``|A| |Psi|``; otherwise
+:class:`~rotorrandom.periodic.floquet_factor.FloquetFactorisationError` is raised and the
+caller keeps the Magnus monodromy.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
+
+from rotorrandom.errors import ConvergenceError
+from rotorrandom.periodic.expm import expm_batched
+from rotorrandom.periodic.propagation import reduce_products
+from rotorrandom.threads import one_blas_thread
+
+__all__ = ["DecoupledFactors", "decoupled_factors", "mode_clusters"]
+
+#: Largest first-order size of the decoupling between two modes of different clusters.
+COUPLING_LIMIT = 0.05
+#: Fixed-point tolerance of the decoupling S (largest change relative to its size).
+FIXED_POINT_TOL = 1e-14
+#: Largest number of fixed-point passes.
+MAX_PASSES = 60
+#: Anderson mixing depth of the fixed-point passes.
+_DEPTH = 4
+#: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
+_GRID_FACTOR = 4
+#: Relative residual of the Floquet equation that accepts the factorisation.
+RESIDUAL_TOL = 1e-9
+#: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
+_TAIL = 1e-26
+#: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this.
+_STEP_NORM = 0.25
+#: Largest change of a block's interval maps between sub-step counts h and h/2 that is
+#: accepted (the Richardson-extrapolated maps are then about 16x closer).
+BLOCK_RTOL = 1e-12
+#: Largest number of sub-steps per grid interval of a block.
+_MAX_PER = 256
+
+
+class DecouplingError(ConvergenceError):
+    """The slow-fast decoupling does not converge or is not resolved."""
+
+
+class DecoupledFactors(NamedTuple):
+    """Exponents and periodic modes of the decoupled factorisation (see module docstring).
+
+    Parameters
+    ----------
+    exponents : ndarray (n,), complex
+        Floquet exponents, branch centring each periodic mode on harmonic 0.
+    psi : ndarray (M, n, n), complex
+        Periodic modal matrix at ``t_k = 2 pi k / M``.
+    samples : int
+        M.
+    clusters : list of ndarray
+        Mode indices (of A_0's eigenvalues) of each cluster.
+    passes : int
+        Fixed-point passes of S.
+    residual : float
+        Relative residual of the Floquet equation.
+    substeps : int
+        Magnus sub-steps per revolution of the largest cluster block (0 if none).
+    """
+
+    exponents: np.ndarray
+    psi: np.ndarray
+    samples: int
+    clusters: list
+    passes: int
+    residual: float
+    substeps: int
+
+
+def mode_clusters(frequencies: np.ndarray, width: float) -> list[np.ndarray]:
+    """Groups of modes whose frequencies chain within ``width`` of each other.
+
+    Parameters
+    ----------
+    frequencies : ndarray (n,)
+        ``Im lambda`` of A_0's eigenvalues [per rev].
+    width : float
+        Largest frequency difference within a chain.
+
+    Returns
+    -------
+    list of ndarray
+        Index arrays, in increasing frequency.
+    """
+    order = np.argsort(frequencies, kind="stable")
+    gaps = np.diff(frequencies[order]) > width
+    cuts = np.flatnonzero(gaps) + 1
+    return [np.sort(c) for c in np.split(order, cuts)]
+
+
+def coupled_clusters(lam: np.ndarray, f_coeffs: np.ndarray, limit: float) -> list[np.ndarray]:
+    """Groups of modes joined by a first-order coupling above ``limit``.
+
+    Modes i and j are joined when ``max_q |F_q,ij| / |i q - lambda_i + lambda_j|``
+    (the first-order size of the decoupling S between them, harmonics q = -K..K)
+    or the same for (j, i) exceeds ``limit``; the groups are the connected
+    components (a mode's conjugate lands in the conjugate group).
+
+    Parameters
+    ----------
+    lam : ndarray (n,), complex
+        Eigenvalues of A_0.
+    f_coeffs : ndarray (2K+1, n, n), complex
+        Harmonics of the periodic part in A_0's eigen-coordinates (zero at q = 0).
+    limit : float
+        Largest first-order coupling left to the decoupling.
+
+    Returns
+    -------
+    list of ndarray
+        Index arrays of the groups, by their smallest mode frequency.
+    """
+    K = f_coeffs.shape[0] // 2
+    q = np.arange(-K, K + 1)
+    divisor = np.abs(1j * q[:, None, None] - (lam[:, None] - lam[None, :])[None])
+    size = (np.abs(f_coeffs) / np.maximum(divisor, 1e-300)).max(axis=0)
+    joined = (size > limit) | (limit < size.T)
+    np.fill_diagonal(joined, False)
+    _, label = scipy.sparse.csgraph.connected_components(
+        scipy.sparse.csr_matrix(joined), directed=False
+    )
+    groups = [np.flatnonzero(label == k) for k in range(label.max() + 1)]
+    return sorted(groups, key=lambda g: float(lam[g].imag.min()))
+
+
+def _series(values: np.ndarray) -> np.ndarray:
+    """Fourier coefficients (FFT order) of samples on the uniform grid, axis 0."""
+    return np.fft.fft(values, axis=0) / values.shape[0]
+
+
+def _samples(coeffs: np.ndarray) -> np.ndarray:
+    return np.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
+
+
+def _tail(coeffs: np.ndarray) -> float:
+    """Energy of a series above |q| = M/4 relative to its whole energy."""
+    M = coeffs.shape[0]
+    q = np.abs(np.fft.fftfreq(M, 1.0 / M))
+    energy = (np.abs(coeffs) ** 2).reshape(M, -1).sum(axis=1)
+    total = float(energy.sum())
+    return float(energy[q > M // 4].sum()) / total if total > 0 else 0.0
+
+
+def _fixed_point(
+    lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray]
+) -> tuple[np.ndarray, int]:
+    """The decoupling S(t) on the grid: fixed-point passes with Anderson mixing.
+
+    One pass is ``S <- L^-1 ([F (I + S)]_ob - S [F (I + S)]_bd)`` (module docstring),
+    ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic. The
+    map is nearly linear (its quadratic part is of the size of S squared), so
+    Anderson mixing of depth :data:`_DEPTH` (Walker & Ni 2011, SIAM J. Numer. Anal.
+    49(4)) cuts the passes about threefold; the converged S is the same fixed point.
+    """
+    M = f_t.shape[0]
+    q = np.fft.fftfreq(M, 1.0 / M)
+    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, :])[None]
+    inv = np.where(off[None], 1.0 / np.where(off[None], divisor, 1.0), 0.0)
+    singles = np.array([int(c[0]) for c in clusters if c.size == 1], dtype=int)
+    blocks = [c for c in clusters if c.size > 1]
+
+    def times_blocks(s: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """``S D`` for a block-diagonal D (its one-mode blocks are scalars)."""
+        out = np.empty_like(s)
+        out[:, :, singles] = s[:, :, singles] * d[:, singles, singles][:, None, :]
+        for c in blocks:
+            out[:, :, c] = s[:, :, c] @ d[:, c[:, None], c[None, :]]
+        return out
+
+    def step(s: np.ndarray) -> np.ndarray:
+        g = f_t + f_t @ s  # F (I + S)
+        d = np.where(off[None], 0.0, g)  # its diagonal blocks
+        r = np.where(off[None], g, 0.0) - times_blocks(s, d)
+        return _samples(_series(r) * inv)
+
+    s = np.zeros_like(f_t)
+    history_f: list[np.ndarray] = []
+    history_g: list[np.ndarray] = []
+    last_f = last_g = None
+    change = scale = np.inf
+    for passes in range(1, MAX_PASSES + 1):
+        g = step(s)
+        f = (g - s).reshape(-1)
+        change = float(np.abs(f).max())
+        scale = max(float(np.abs(g).max()), 1.0)
+        if change <= FIXED_POINT_TOL * scale:
+            return g, passes
+        if not np.isfinite(change) or change > 1e6:
+            break
+        if last_f is not None:
+            history_f.append(f - last_f)
+            history_g.append(g.reshape(-1) - last_g)
+            if len(history_f) > _DEPTH:
+                history_f.pop(0)
+                history_g.pop(0)
+        last_f, last_g = f, g.reshape(-1)
+        if history_f:
+            df = np.array(history_f)
+            gram = df.conj() @ df.T
+            rhs = df.conj() @ f
+            try:
+                gamma = np.linalg.lstsq(gram, rhs, rcond=1e-12)[0]
+            except np.linalg.LinAlgError:  # pragma: no cover - degenerate history
+                gamma = np.zeros(len(history_f))
+            s = (g.reshape(-1) - gamma @ np.array(history_g)).reshape(g.shape)
+        else:
+            s = g
+    raise DecouplingError(
+        f"the slow-fast decoupling did not converge in {passes} passes (last change "
+        f"{change:.2g} of {scale:.2g})"
+    )
+
+
+def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
+    """Exponent and periodic factor of a one-mode block ``eta' = d(t) eta``."""
+    M = d_t.size
+    coeffs = _series(d_t)
+    exponent = complex(coeffs[0])
+    q = np.fft.fftfreq(M, 1.0 / M)
+    integral = np.zeros_like(coeffs)
+    nz = q != 0
+    integral[nz] = coeffs[nz] / (1j * q[nz])
+    integral[0] = -integral[nz].sum()  # the integral from 0: zero at t = 0
+    return exponent, np.exp(_samples(integral))
+
+
+def _block_maps(shifted: np.ndarray, per: int) -> np.ndarray:
+    """Fourth-order Magnus maps of the M grid intervals, ``per`` sub-steps each."""
+    M, m, _ = shifted.shape
+    q = np.fft.fftfreq(M, 1.0 / M)
+    size = np.abs(shifted).reshape(M, -1).max(axis=1)
+    keep = np.flatnonzero(size > 1e-17 * size.max())  # the rest is below rounding
+    h = 2 * np.pi / (M * per)
+    starts = h * np.arange(M * per)
+    r3 = math.sqrt(3.0) / 6.0
+    nodes = np.concatenate([starts + (0.5 - r3) * h, starts + (0.5 + r3) * h])
+    phase = np.exp(1j * np.outer(nodes, q[keep]))  # (2 M per, harmonics)
+    values = np.tensordot(phase, shifted[keep], axes=(1, 0))
+    a1, a2 = values[: M * per], values[M * per :]
+    omega = 0.5 * h * (a1 + a2) + (math.sqrt(3.0) / 12.0) * h * h * (a2 @ a1 - a1 @ a2)
+    return reduce_products(expm_batched(omega).reshape(M, per, m, m))
+
+
+def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """Exponents and periodic modes Y(t_k) (M, m, m) of a cluster block, by Magnus steps.
+
+    ``d_coeffs`` are the block's Fourier coefficients (FFT order, M of them); the
+    shifted block ``D_c - i centre I`` is stepped at ``h |.| <= _STEP_NORM`` at
+    first, the sub-steps doubled until the interval maps move by at most
+    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is fourth order).
+    """
+    M, m, _ = d_coeffs.shape
+    shifted = d_coeffs.copy()
+    shifted[0] -= 1j * centre * np.eye(m)
+    q = np.fft.fftfreq(M, 1.0 / M)
+    norm = float(np.abs(shifted).sum(axis=0).sum(axis=1).max())
+    per = max(2, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
+    coarse = _block_maps(shifted, per)
+    while True:
+        fine = _block_maps(shifted, 2 * per)
+        per *= 2
+        moved = float(np.abs(fine - coarse).max())
+        if moved <= BLOCK_RTOL or per >= _MAX_PER:
+            break
+        coarse = fine
+    if moved > BLOCK_RTOL:
+        raise DecouplingError(
+            f"a cluster block's Magnus maps move by {moved:.2g} at {per} sub-steps per "
+            "interval"
+        )
+    intervals = fine + (fine - coarse) / 15.0
+    running = np.empty((M + 1, m, m), dtype=complex)
+    running[0] = np.eye(m)
+    for k in range(M):
+        running[k + 1] = intervals[k] @ running[k]
+    mult, vec = np.linalg.eig(running[M])
+    exponents = np.log(mult) / (2 * np.pi)
+    # branch: from the block's own mode nearest each eigenvector (the block is nearly
+    # diagonal in A_0's modes), so modes above the grid's Nyquist rate start centred
+    mean = np.diag(d_coeffs[0]) - 1j * centre
+    nearest = mean[np.argmax(np.abs(vec), axis=0)]
+    exponents = exponents + 1j * np.round(nearest.imag - exponents.imag)
+    t = 2 * np.pi * np.arange(M) / M
+    for _ in range(8):  # centre each mode's series on harmonic 0
+        y = running[:M] @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
+        energy = (np.abs(_series(y)) ** 2).sum(axis=1)
+        shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
+        if not np.any(shift):
+            break
+        exponents = exponents + 1j * shift
+    return exponents + 1j * centre, y, M * per
+
+
+@one_blas_thread()
+def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> DecoupledFactors:
+    """Floquet exponents and periodic modes of ``x' = A(t) x`` by slow-fast decoupling.
+
+    Parameters
+    ----------
+    a : ndarray (2K+1, n, n)
+        Fourier coefficients of A(t), harmonics -K..K (``PeriodicSystem.a``).
+    samples : int
+        Azimuths M of the grid (a power of two, at least 4 (2K + 1)); doubled while
+        the series of S or of the blocks are not resolved.
+    gap : float, optional
+        Smallest frequency distance between clusters beyond K; default
+        ``max(8 |F|, 2)``.
+
+    Returns
+    -------
+    DecoupledFactors
+
+    Raises
+    ------
+    DecouplingError
+        If the fixed point does not converge, is not resolved by 4096 azimuths, or
+        the Floquet equation's residual exceeds :data:`RESIDUAL_TOL`.
+    """
+    K = a.shape[0] // 2
+    n = a.shape[1]
+    a0 = a[K].real
+    lam, v = np.linalg.eig(a0)
+    lam = lam.astype(complex)
+    v = v.astype(complex) / np.linalg.norm(v, axis=0)
+    v_inv = np.linalg.inv(v)
+    f_coeffs = v_inv @ a @ v
+    f_coeffs[K] = 0.0
+    clusters = coupled_clusters(lam, f_coeffs, COUPLING_LIMIT if gap is None else gap)
+    label = np.empty(n, dtype=int)
+    for idx, c in enumerate(clusters):
+        label[c] = idx
+    off = label[:, None] != label[None, :]
+    M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
+    while True:
+        ks = np.arange(-K, K + 1)
+        f_fft = np.zeros((M, n, n), dtype=complex)
+        f_fft[ks % M] = f_coeffs
+        f_t = _samples(f_fft)
+        s_t, passes = _fixed_point(lam, f_t, off, clusters)
+        g_t = f_t + f_t @ s_t
+        d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
+        s_c, d_c = _series(s_t), _series(d_t)
+        if max(_tail(s_c), _tail(d_c)) <= _TAIL:
+            break
+        if 2 * M > 4096:
+            raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
+        M *= 2
+    exponents = np.empty(n, dtype=complex)
+    y = np.zeros((M, n, n), dtype=complex)
+    substeps = 0
+    for c in clusters:
+        if c.size == 1:
+            i = int(c[0])
+            exponents[i], y[:, i, i] = _scalar_modes(d_t[:, i, i])
+            continue
+        centre = round(float(lam[c].imag.mean()))
+        ex, yc, steps = _block_modes(d_c[:, c[:, None], c[None, :]], centre)
+        exponents[c] = ex
+        y[:, c[:, None], c[None, :]] = yc
+        substeps = max(substeps, steps)
+    psi = v @ (np.eye(n) + s_t) @ y
+    residual = _floquet_residual(a, psi, exponents)
+    if not residual <= RESIDUAL_TOL:
+        raise DecouplingError(
+            f"the decoupled Floquet factorisation leaves a residual {residual:.2g} > "
+            f"{RESIDUAL_TOL:g}"
+        )
+    return DecoupledFactors(exponents, psi, M, clusters, passes, residual, substeps)
+
+
+def _floquet_residual(a: np.ndarray, psi: np.ndarray, exponents: np.ndarray) -> float:
+    """``max |Psi' - A Psi + Psi Lambda| / (|A| |Psi|)`` on the grid (spectral derivative)."""
+    M = psi.shape[0]
+    K = a.shape[0] // 2
+    q = np.fft.fftfreq(M, 1.0 / M)
+    dpsi = _samples(_series(psi) * (1j * q)[:, None, None])
+    ks = np.arange(-K, K + 1)
+    a_fft = np.zeros((M, *a.shape[1:]), dtype=complex)
+    a_fft[ks % M] = a
+    a_t = _samples(a_fft)
+    a_psi = a_t @ psi
+    res = dpsi - a_psi + psi * exponents[None, None, :]
+    # per column, relative to that mode's own scale |A psi_j| + |lambda_j psi_j|: the
+    # fast modes' large |A| must not hide an error of the slow ones
+    scale = np.abs(a_psi).max(axis=(0, 1)) + np.abs(exponents) * np.abs(psi).max(axis=(0, 1))
+    return float((np.abs(res).max(axis=(0, 1)) / scale).max())
