@@ -236,19 +236,24 @@ def articulated(elements: int):
 
 
 @pytest.mark.parametrize("elements", [6, pytest.param(10, marks=pytest.mark.slow)])
-def test_spectral_route_equals_magnus_route(elements):
-    """The harmonic-domain Lyapunov (default) against the Magnus step maps, mu = 0.3."""
+def test_spectral_and_default_routes_equal_magnus_route(elements):
+    """The harmonic-domain Lyapunov and the default (the Floquet factorisation by
+    slow-fast decoupling) against the Magnus step maps, mu = 0.3."""
     model, gust = articulated(elements)
-    spectral = forward_flight_rms(model, gust, 0.3, reverse_flow=False)
+    spectral = forward_flight_rms(model, gust, 0.3, reverse_flow=False,
+                                  covariance_method="spectral")
+    default = forward_flight_rms(model, gust, 0.3, reverse_flow=False)
     magnus = forward_flight_rms(model, gust, 0.3, covariance_method="magnus", reverse_flow=False)
     assert spectral.attrs["covariance_method"] == "spectral"
+    assert default.attrs["covariance_method"] == "floquet"
     assert magnus.attrs["covariance_method"] == "magnus"
-    for name in ("rms_deflection", "rms_moment", "rms_deflection_by_azimuth",
-                 "rms_moment_by_azimuth"):
-        want = magnus[name].values
-        # measured 1.2e-12 of the largest value (both routes); the hinge moment is zero
-        np.testing.assert_allclose(spectral[name].values, want, rtol=1e-8,
-                                   atol=1e-12 * np.abs(want).max())
+    for got in (spectral, default):
+        for name in ("rms_deflection", "rms_moment", "rms_deflection_by_azimuth",
+                     "rms_moment_by_azimuth"):
+            want = magnus[name].values
+            # measured 1.2e-12 of the largest value (all routes); the hinge moment is zero
+            np.testing.assert_allclose(got[name].values, want, rtol=1e-8,
+                                       atol=1e-12 * np.abs(want).max())
 
 
 @pytest.mark.parametrize("covariance_method", ["spectral", "magnus"])
@@ -315,7 +320,7 @@ def test_no_accuracy_warning_at_40_elements_on_the_packaged_articulated_case():
         warnings.simplefilter("error")
         ds = forward_flight_rms(model, gust, 0.3, reverse_flow=False)
     assert np.all(np.isfinite(ds.rms_moment))
-    assert ds.attrs["covariance_method"] == "spectral"
+    assert ds.attrs["covariance_method"] == "floquet"
 
 
 def test_bad_modes_and_covariance_method_name_themselves():

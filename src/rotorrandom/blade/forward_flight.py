@@ -726,7 +726,7 @@ def forward_flight_rms(
     *,
     azimuth_steps: int = 64,
     modes: int | None = None,
-    covariance_method: CovarianceMethod = "spectral",
+    covariance_method: CovarianceMethod = "auto",
     reverse_flow: bool = True,
     theory: FlappingTheory = "strip",
     input: ForwardFlightInput = "gust",
@@ -739,11 +739,16 @@ def forward_flight_rms(
     with the gust shaping filter in azimuth time, solved by the periodic Lyapunov
     equation (:func:`rotorrandom.periodic.covariance`): the cyclostationary covariance over
     the revolution and its time average. The system is written in scaled
-    hover-modal coordinates (all modes, or the first ``modes``). By default the
-    equation is solved in the harmonic domain
-    (:mod:`rotorrandom.periodic.spectral_lyapunov`): exact to the model (tolerances
-    1e-13 on the harmonic truncation and the solve), its cost set by the 2/rev
-    coefficients, not by the highest elastic mode, about m^3 in the elements.
+    hover-modal coordinates (all modes, or the first ``modes``). By default
+    (``covariance_method="auto"``) the equation is solved in closed form from the
+    Floquet factorisation (:mod:`rotorrandom.periodic.floquet_factor`), which for this
+    stiff system comes from the slow-fast decoupling of
+    :mod:`rotorrandom.periodic.decoupling` (its cost set by the periodic coefficients
+    and the coupled low modes, not by the highest elastic mode), falling back on the
+    harmonic-domain solution (:mod:`rotorrandom.periodic.spectral_lyapunov`, tolerances
+    1e-13 on the harmonic truncation and the solve) where the factorisation is
+    refused; the two agree to about 1e-12 (tests). The route taken is the
+    result's ``covariance_method``.
     At mu = 0 this is the hover result of
     :func:`rotorrandom.bending_rms` with a spanwise fully correlated gust
     (eq. 4.2.8, eq. 4.4.20 for the moments).
@@ -779,9 +784,10 @@ def forward_flight_rms(
         (40), 2.6 % (80), its periodic coupling being neglected. With reverse flow
         (default): deflections 1.7e-5, moments 0.015 % (10 elements), 0.025 % (20),
         over the azimuth 0.43 % (10), 2.0 % (20).
-    covariance_method : {"spectral", "magnus"}
-        The route of :func:`rotorrandom.periodic.covariance`: ``"spectral"``
-        (default, harmonic domain) or ``"magnus"`` (time stepping, the reference
+    covariance_method : {"auto", "floquet", "spectral", "magnus"}
+        The route of :func:`rotorrandom.periodic.covariance`: ``"auto"`` (default,
+        the Floquet factorisation, else the harmonic domain), ``"floquet"``,
+        ``"spectral"`` (harmonic domain) or ``"magnus"`` (time stepping, the reference
         for small models; its step is set by the highest mode, so its cost grows
         about as m^4.7 and it warns near 40 elements).
     reverse_flow, theory : optional
@@ -871,7 +877,7 @@ def forward_flight_rms(
         rotor_speed=float(model.rotor_speed),
         azimuth_steps=steps,
         method=_ROUTE,
-        covariance_method=covariance_method,
+        covariance_method=cov.attrs["covariance_method"],
         modes=reduced.n_states // 2,
         reverse_flow=int(bool(reverse_flow)),
         theory=theory,

@@ -59,7 +59,7 @@ from rotorrandom.periodic.expm import expm_batched
 from rotorrandom.periodic.propagation import reduce_products
 from rotorrandom.threads import one_blas_thread
 
-__all__ = ["DecoupledFactors", "decoupled_factors", "mode_clusters"]
+__all__ = ["DecoupledFactors", "DecouplingError", "coupling_graph", "decoupled_factors"]
 
 #: Largest first-order size of the decoupling between two modes of different clusters.
 COUPLING_LIMIT = 0.05
@@ -67,10 +67,22 @@ COUPLING_LIMIT = 0.05
 FIXED_POINT_TOL = 1e-14
 #: Largest number of fixed-point passes.
 MAX_PASSES = 60
-#: Anderson mixing depth of the fixed-point passes.
-_DEPTH = 4
+_TRACE = False
+#: A pass whose change exceeds the smallest change so far this many times diverges.
+_GROWTH = 8.0
+#: Three passes in a row each reducing the change by less than this factor: a
+#: near-resonance slows the fixed point, and its pair is joined as for a divergence.
+_SLOW_RATE = 0.7
+#: Largest number of cluster merges after a divergence.
+_MAX_MERGES = 4
 #: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
 _GRID_FACTOR = 4
+#: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
+#: harmonics, e.g. reverse flow at mu = 0.8) the Magnus monodromy is cheaper.
+MAX_SAMPLES = 1024
+#: Largest condition number of A_0's eigenvectors: a nearly defective A_0 (the double
+#: pole of a Dryden gust filter) is left to the Magnus monodromy.
+EIGENVECTOR_COND_LIMIT = 1e6
 #: Relative residual of the Floquet equation that accepts the factorisation.
 RESIDUAL_TOL = 1e-9
 #: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
@@ -86,6 +98,14 @@ _MAX_PER = 256
 
 class DecouplingError(ConvergenceError):
     """The slow-fast decoupling does not converge or is not resolved."""
+
+
+class _ResonanceError(Exception):
+    """The fixed point diverges through the coupling of modes i and j."""
+
+    def __init__(self, i: int, j: int) -> None:
+        super().__init__(i, j)
+        self.pair = (i, j)
 
 
 class DecoupledFactors(NamedTuple):
@@ -118,34 +138,12 @@ class DecoupledFactors(NamedTuple):
     substeps: int
 
 
-def mode_clusters(frequencies: np.ndarray, width: float) -> list[np.ndarray]:
-    """Groups of modes whose frequencies chain within ``width`` of each other.
-
-    Parameters
-    ----------
-    frequencies : ndarray (n,)
-        ``Im lambda`` of A_0's eigenvalues [per rev].
-    width : float
-        Largest frequency difference within a chain.
-
-    Returns
-    -------
-    list of ndarray
-        Index arrays, in increasing frequency.
-    """
-    order = np.argsort(frequencies, kind="stable")
-    gaps = np.diff(frequencies[order]) > width
-    cuts = np.flatnonzero(gaps) + 1
-    return [np.sort(c) for c in np.split(order, cuts)]
-
-
-def coupled_clusters(lam: np.ndarray, f_coeffs: np.ndarray, limit: float) -> list[np.ndarray]:
-    """Groups of modes joined by a first-order coupling above ``limit``.
+def coupling_graph(lam: np.ndarray, f_coeffs: np.ndarray, limit: float) -> np.ndarray:
+    """Which modes the decoupling must leave together: a first-order coupling above ``limit``.
 
     Modes i and j are joined when ``max_q |F_q,ij| / |i q - lambda_i + lambda_j|``
     (the first-order size of the decoupling S between them, harmonics q = -K..K)
-    or the same for (j, i) exceeds ``limit``; the groups are the connected
-    components (a mode's conjugate lands in the conjugate group).
+    or the same for (j, i) exceeds ``limit``.
 
     Parameters
     ----------
@@ -158,8 +156,8 @@ def coupled_clusters(lam: np.ndarray, f_coeffs: np.ndarray, limit: float) -> lis
 
     Returns
     -------
-    list of ndarray
-        Index arrays of the groups, by their smallest mode frequency.
+    ndarray (n, n) of bool
+        Symmetric, False on the diagonal.
     """
     K = f_coeffs.shape[0] // 2
     q = np.arange(-K, K + 1)
@@ -167,11 +165,40 @@ def coupled_clusters(lam: np.ndarray, f_coeffs: np.ndarray, limit: float) -> lis
     size = (np.abs(f_coeffs) / np.maximum(divisor, 1e-300)).max(axis=0)
     joined = (size > limit) | (limit < size.T)
     np.fill_diagonal(joined, False)
+    return joined
+
+
+def _components(joined: np.ndarray, lam: np.ndarray) -> list[np.ndarray]:
+    """Connected components of the coupling graph, by their smallest mode frequency."""
     _, label = scipy.sparse.csgraph.connected_components(
         scipy.sparse.csr_matrix(joined), directed=False
     )
     groups = [np.flatnonzero(label == k) for k in range(label.max() + 1)]
     return sorted(groups, key=lambda g: float(lam[g].imag.min()))
+
+
+def _block_diagonal(
+    lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int
+) -> tuple[int, np.ndarray, np.ndarray, int]:
+    """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved."""
+    K, n = f_coeffs.shape[0] // 2, lam.size
+    label = np.empty(n, dtype=int)
+    for idx, c in enumerate(clusters):
+        label[c] = idx
+    off = label[:, None] != label[None, :]
+    ks = np.arange(-K, K + 1)
+    while True:
+        f_fft = np.zeros((M, n, n), dtype=complex)
+        f_fft[ks % M] = f_coeffs
+        f_t = _samples(f_fft)
+        s_t, passes = _fixed_point(lam, f_t, off, clusters)
+        g_t = f_t + f_t @ s_t
+        d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
+        if max(_tail(_series(s_t)), _tail(_series(d_t))) <= _TAIL:
+            return M, s_t, d_t, passes
+        if 2 * M > MAX_SAMPLES:
+            raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
+        M *= 2
 
 
 def _series(values: np.ndarray) -> np.ndarray:
@@ -195,67 +222,48 @@ def _tail(coeffs: np.ndarray) -> float:
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray]
 ) -> tuple[np.ndarray, int]:
-    """The decoupling S(t) on the grid: fixed-point passes with Anderson mixing.
+    """The decoupling S(t) on the grid, by fixed-point passes in the harmonic domain.
 
     One pass is ``S <- L^-1 ([F (I + S)]_ob - S [F (I + S)]_bd)`` (module docstring),
-    ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic. The
-    map is nearly linear (its quadratic part is of the size of S squared), so
-    Anderson mixing of depth :data:`_DEPTH` (Walker & Ni 2011, SIAM J. Numer. Anal.
-    49(4)) cuts the passes about threefold; the converged S is the same fixed point.
+    ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic: one
+    batched n x n product and two FFTs of the grid. It contracts linearly (about
+    0.25 a pass on the packaged blade, whose clusters are joined above a
+    first-order coupling of 0.05).
     """
     M = f_t.shape[0]
     q = np.fft.fftfreq(M, 1.0 / M)
     divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, :])[None]
     inv = np.where(off[None], 1.0 / np.where(off[None], divisor, 1.0), 0.0)
-    singles = np.array([int(c[0]) for c in clusters if c.size == 1], dtype=int)
+    rows, cols = np.nonzero(~off)  # the diagonal blocks' entries
     blocks = [c for c in clusters if c.size > 1]
-
-    def times_blocks(s: np.ndarray, d: np.ndarray) -> np.ndarray:
-        """``S D`` for a block-diagonal D (its one-mode blocks are scalars)."""
-        out = np.empty_like(s)
-        out[:, :, singles] = s[:, :, singles] * d[:, singles, singles][:, None, :]
-        for c in blocks:
-            out[:, :, c] = s[:, :, c] @ d[:, c[:, None], c[None, :]]
-        return out
-
-    def step(s: np.ndarray) -> np.ndarray:
-        g = f_t + f_t @ s  # F (I + S)
-        d = np.where(off[None], 0.0, g)  # its diagonal blocks
-        r = np.where(off[None], g, 0.0) - times_blocks(s, d)
-        return _samples(_series(r) * inv)
-
+    diag = np.arange(f_t.shape[1])
     s = np.zeros_like(f_t)
-    history_f: list[np.ndarray] = []
-    history_g: list[np.ndarray] = []
-    last_f = last_g = None
-    change = scale = np.inf
+    change = scale = best = last = np.inf
+    slow = 0
     for passes in range(1, MAX_PASSES + 1):
-        g = step(s)
-        f = (g - s).reshape(-1)
-        change = float(np.abs(f).max())
-        scale = max(float(np.abs(g).max()), 1.0)
+        g = f_t @ s
+        g += f_t  # F (I + S)
+        d = g[:, diag, diag]
+        blocks_d = [g[:, c[:, None], c[None, :]] for c in blocks]
+        g[:, rows, cols] = 0.0  # its off-block part, less S times its diagonal blocks:
+        g -= s * d[:, None, :]  # the one-mode blocks (and, for now, the blocks' diagonals)
+        for c, dc in zip(blocks, blocks_d, strict=True):
+            g[:, :, c] += s[:, :, c] * d[:, None, c] - s[:, :, c] @ dc
+        new = _samples(_series(g) * inv)
+        moved = np.abs(new - s).max(axis=0)
+        change = float(moved.max())
+        s = new
+        scale = max(float(np.abs(s).max()), 1.0)
         if change <= FIXED_POINT_TOL * scale:
-            return g, passes
-        if not np.isfinite(change) or change > 1e6:
-            break
-        if last_f is not None:
-            history_f.append(f - last_f)
-            history_g.append(g.reshape(-1) - last_g)
-            if len(history_f) > _DEPTH:
-                history_f.pop(0)
-                history_g.pop(0)
-        last_f, last_g = f, g.reshape(-1)
-        if history_f:
-            df = np.array(history_f)
-            gram = df.conj() @ df.T
-            rhs = df.conj() @ f
-            try:
-                gamma = np.linalg.lstsq(gram, rhs, rcond=1e-12)[0]
-            except np.linalg.LinAlgError:  # pragma: no cover - degenerate history
-                gamma = np.zeros(len(history_f))
-            s = (g.reshape(-1) - gamma @ np.array(history_g)).reshape(g.shape)
-        else:
-            s = g
+            return s, passes
+        slow = slow + 1 if change > _SLOW_RATE * last else 0
+        best, last = min(best, change), change
+        if not np.isfinite(change) or change > _GROWTH * best or slow >= 3:
+            # a resonance the first-order test did not see (two modes meeting at a
+            # harmonic beyond K): the entry that grows most names the pair to join
+            i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
+                                    moved.shape)
+            raise _ResonanceError(int(i), int(j))
     raise DecouplingError(
         f"the slow-fast decoupling did not converge in {passes} passes (last change "
         f"{change:.2g} of {scale:.2g})"
@@ -364,7 +372,9 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
     Raises
     ------
     DecouplingError
-        If the fixed point does not converge, is not resolved by 4096 azimuths, or
+        If A_0 is nearly defective, the fixed point does not converge after
+        :data:`_MAX_MERGES` cluster merges, is not resolved by :data:`MAX_SAMPLES`
+        azimuths, or
         the Floquet equation's residual exceeds :data:`RESIDUAL_TOL`.
     """
     K = a.shape[0] // 2
@@ -373,29 +383,32 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
     lam, v = np.linalg.eig(a0)
     lam = lam.astype(complex)
     v = v.astype(complex) / np.linalg.norm(v, axis=0)
+    condition = float(np.linalg.cond(v))
+    if not condition <= EIGENVECTOR_COND_LIMIT:  # nearly defective A_0 (a double pole)
+        raise DecouplingError(
+            f"A_0's eigenvector condition number {condition:.3g} > {EIGENVECTOR_COND_LIMIT:g}"
+        )
     v_inv = np.linalg.inv(v)
     f_coeffs = v_inv @ a @ v
     f_coeffs[K] = 0.0
-    clusters = coupled_clusters(lam, f_coeffs, COUPLING_LIMIT if gap is None else gap)
-    label = np.empty(n, dtype=int)
-    for idx, c in enumerate(clusters):
-        label[c] = idx
-    off = label[:, None] != label[None, :]
+    joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT if gap is None else gap)
+    partner = np.argmin(np.abs(lam[None, :] - np.conj(lam)[:, None]), axis=1)
     M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
-    while True:
-        ks = np.arange(-K, K + 1)
-        f_fft = np.zeros((M, n, n), dtype=complex)
-        f_fft[ks % M] = f_coeffs
-        f_t = _samples(f_fft)
-        s_t, passes = _fixed_point(lam, f_t, off, clusters)
-        g_t = f_t + f_t @ s_t
-        d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
-        s_c, d_c = _series(s_t), _series(d_t)
-        if max(_tail(s_c), _tail(d_c)) <= _TAIL:
+    for _ in range(_MAX_MERGES + 1):
+        clusters = _components(joined, lam)
+        try:
+            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M)
             break
-        if 2 * M > 4096:
-            raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
-        M *= 2
+        except _ResonanceError as resonance:
+            i, j = resonance.pair
+            if _TRACE:
+                print("merge", i, j, lam[i], lam[j])
+            joined[[i, j, partner[i], partner[j]], [j, i, partner[j], partner[i]]] = True
+    else:
+        raise DecouplingError(
+            f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
+        )
+    d_c = _series(d_t)
     exponents = np.empty(n, dtype=complex)
     y = np.zeros((M, n, n), dtype=complex)
     substeps = 0

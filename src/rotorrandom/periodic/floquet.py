@@ -251,7 +251,7 @@ def stability(system: Any, multipliers: Any = None, exponents: Any = None) -> St
     )
     # the Hill truncation doubles until it resolves n exponents and agrees (its
     # eigenvalues converge exponentially in N for smooth coefficients)
-    N = max(2 * system.harmonics, 8)
+    N = max(system.harmonics, 8)
     while True:
         try:
             rate_h, route = _hill_rate(system, dominant, N)
