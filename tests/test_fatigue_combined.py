@@ -211,6 +211,43 @@ def test_crossing_intensity_of_a_sinusoid_with_slow_small_noise(stationary):
     assert np.allclose(mu, 1.0, atol=2e-4)
 
 
+def _intensity_pair_by_pair(levels, stress, statistics, steps):
+    """crossing_intensity's sum written out with upcrossing_rate_with_mean on every
+    (level, azimuth) pair: the former implementation, the reference."""
+    from rotorrandom.fatigue.combined import _fine_statistics
+
+    psi, var, rate_var, cov = _fine_statistics(statistics, steps)
+    mean, rate = stress.value(psi), stress.rate(psi)
+    sigma, rate_sigma = np.sqrt(var), np.sqrt(rate_var)
+    corr = np.where(sigma * rate_sigma > 0, cov / (sigma * rate_sigma), 0.0)
+    u = np.asarray(levels, dtype=float)[:, None]
+    return np.array([2 * np.pi * upcrossing_rate_with_mean(
+        u, mean[:, j], rate[:, j], sigma[:, j], rate_sigma[:, j], corr[:, j]).mean(axis=1)
+        for j in range(stress.n_outputs)])
+
+
+@pytest.mark.parametrize("amplitude", [0.0, 1.0])
+def test_crossing_intensity_equals_the_pair_by_pair_sum(modulated, stationary, amplitude):
+    """The per-azimuth factors formed once, the levels evaluated densely or gathered, and
+    identical azimuths (a constant s_d with stationary statistics, as in hover) evaluated
+    once: the same intensity as Rice's rate summed pair by pair, to 1e-13 of its peak
+    (the pairs beyond |z| = 9 are dropped: below 1e-17)."""
+    # the stationary statistics made exactly constant over azimuth (on their own grid,
+    # steps = its size, no interpolation): every azimuth alike when s_d is constant
+    constant = stationary.copy()
+    for name in ("sigma", "rate_sigma", "correlation"):
+        constant[name] = constant[name] * 0 + constant[name].isel(azimuth=0)
+    for stats, steps in ((modulated, 128), (stationary, 128), (constant, 16)):
+        sigma = float(stats.sigma.max())
+        s = PeriodicStress.from_harmonics([0.0], None, [amplitude * 3 * sigma])
+        # few levels (gathered) and many levels over a wide span (mostly dense)
+        for levels in (sigma * np.array([-2.0, 0.3, 4.0]),
+                       sigma * np.linspace(-12.0, 12.0, 301)):
+            fast = crossing_intensity(levels, s, stats, steps=steps)
+            slow = _intensity_pair_by_pair(levels, s, stats, steps)
+            assert np.abs(fast - slow).max() <= 1e-13 * np.abs(slow).max()
+
+
 def test_crossing_intensity_against_counted_crossings(modulated):
     """mu(u) of a modulated narrow-band process about A (sin psi + 0.5 cos 2 psi) against
     the up-crossings counted on simulated records (64 x 200 rev, 256 steps/rev: 32

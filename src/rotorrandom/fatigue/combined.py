@@ -102,6 +102,9 @@ _MAX_AZIMUTH = 8192
 #: its peak, so those (level, azimuth) pairs are left out of the azimuth sum (relative
 #: effect below 1e-14 on a 1024-point sum, far under the 1e-12 the routes are tested to).
 _NEGLIGIBLE_Z = 9.0
+#: Share of (level, azimuth) pairs within :data:`_NEGLIGIBLE_Z` above which the rates are
+#: evaluated on the whole grid (and masked) rather than gathered.
+_DENSE_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -549,16 +552,85 @@ def crossing_intensity(
     out = np.empty(u.shape)
     block = max(1, 2_000_000 // steps)
     for j in range(p):
+        # azimuths with the same statistics and mean (all of them in hover) have the same
+        # rates: each distinct one is evaluated once and the columns repeated for the sum
+        columns = np.column_stack([mean[:, j], mean_rate[:, j], sigma[:, j], rate_sigma[:, j],
+                                   corr[:, j]])
+        _, first, repeat = np.unique(_row_bytes(columns), return_index=True,
+                                     return_inverse=True)
+        if first.size == steps:  # all distinct: in azimuth order, summed as they come
+            first = np.arange(steps)
+        repeat = repeat.reshape(-1)
+        rice = _RiceAtAzimuths(*columns[first].T)
         for start in range(0, u.shape[1], block):
             sl = slice(start, start + block)
-            z = (u[j, sl, None] - mean[None, :, j]) / sigma[None, :, j]
-            level, at = np.nonzero(np.abs(z) < _NEGLIGIBLE_Z)  # the rest is below 2.6e-18
-            rate = np.zeros(z.shape)
-            rate[level, at] = upcrossing_rate_with_mean(
-                u[j, sl][level], mean[at, j], mean_rate[at, j], sigma[at, j],
-                rate_sigma[at, j], corr[at, j])
-            out[j, sl] = rate.mean(axis=1) * 2 * np.pi
+            z = (u[j, sl, None] - mean[None, first, j]) / sigma[None, first, j]
+            rates = rice.rates(z)
+            if first.size < steps:
+                rates = rates[:, repeat]
+            out[j, sl] = rates.mean(axis=1) * 2 * np.pi
     return out
+
+
+def _row_bytes(rows: np.ndarray) -> np.ndarray:
+    """Each row of a 2-d float array as one opaque value (equal rows: equal bits)."""
+    rows = np.ascontiguousarray(rows)
+    return rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).reshape(-1)
+
+
+class _RiceAtAzimuths:
+    """:func:`upcrossing_rate_with_mean` on a (level, azimuth) grid of standardised levels.
+
+    The factors that depend on the azimuth alone are formed once per azimuth instead of
+    once per (level, azimuth) pair, in the same order of operations as
+    :func:`upcrossing_rate_with_mean`, so the rates are the same to the last bit
+    (tests); the usage spectrum evaluates 1e7 pairs per intensity (the hover's
+    levels are all within reach at every azimuth), where the per-pair work was 90 %
+    of its run time.
+    """
+
+    def __init__(self, mean: np.ndarray, mean_rate: np.ndarray, sigma: np.ndarray,
+                 rate_sigma: np.ndarray, correlation: np.ndarray) -> None:
+        r = np.clip(correlation, -1.0, 1.0)
+        self.mean_rate = mean_rate
+        self.slope = r * rate_sigma  # times z: the conditional mean's level term
+        self.spread = rate_sigma * np.sqrt(1.0 - r**2)
+        self.scale = math.sqrt(2 * np.pi) * sigma
+        self.sigma = sigma
+
+    def rates(self, z: np.ndarray) -> np.ndarray:
+        """Rates at standardised levels ``z[level, azimuth] = (u - s_d) / sigma``; zero
+        where ``|z| >= _NEGLIGIBLE_Z`` (below 2.6e-18 of the peak)."""
+        inside = np.abs(z) < _NEGLIGIBLE_Z
+        if inside.mean() > _DENSE_FRACTION:  # most pairs count: no gather and scatter
+            with np.errstate(invalid="ignore", over="ignore"):
+                values = self._rate(z, slice(None))
+            return np.where(inside, values, 0.0)
+        level, at = np.nonzero(inside)
+        rate = np.zeros(z.shape)
+        rate[level, at] = self._rate(z[level, at], at)
+        return rate
+
+    def _rate(self, z: np.ndarray, at: Any) -> np.ndarray:
+        """The rate at z and the azimuth indices ``at`` (broadcast against z)."""
+        if np.any(self.sigma[at] <= 0):
+            raise InputError("sigma: allowed are standard deviations > 0 (a zero random "
+                             "part is the deterministic cycle: deterministic_damage)")
+        m = self.mean_rate[at] + self.slope[at] * z
+        s = np.broadcast_to(self.spread[at], np.shape(m))
+        density = np.exp(-0.5 * z**2) / self.scale[at]
+        if np.all(s > 0):
+            q = m / s
+            expected = s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q)
+            return density * expected
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = np.where(s > 0, m / np.where(s > 0, s, 1.0), 0.0)
+            expected = np.where(
+                s > 0,
+                s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q),
+                np.maximum(m, 0.0),
+            )
+        return density * expected
 
 
 def _rychlik_bound(nodes: np.ndarray, mu_cells: np.ndarray, curve: SNCurve,
