@@ -29,7 +29,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.signal
 import xarray as xr
 
 from rotorrandom.errors import InputError
@@ -135,6 +134,8 @@ class StreamingStatistics:
         length = buffer.shape[-1]
         count = (length - nperseg) // hop + 1 if length >= nperseg else 0
         if count > 0:
+            import scipy.signal  # here: the package imports this module on every command
+
             _, mean_periodogram = scipy.signal.welch(
                 buffer[..., : nperseg + (count - 1) * hop],
                 fs=cfg.sample_rate,

@@ -8,7 +8,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from rotorrandom.errors import InputError
 from rotorrandom.options import FrequencyUnit, check_option
@@ -236,6 +235,8 @@ def _balanced_tf2ss(
     gebal, powers-of-two scaling, no permutation) gives a similar realisation
     ``T^-1 a T, T^-1 b, c T`` whose variance is accurate to rounding.
     """
+    import scipy.signal  # here: its import (0.7 s, scipy.stats with it) is most commands' waste
+
     a, b, c, d = scipy.signal.tf2ss(num, den)
     if a.size == 0:
         return a, b, c, d
@@ -260,6 +261,8 @@ def _even_poly_from_filter(filt: ShapingFilter) -> tuple[np.ndarray, np.ndarray]
     """Numerator and denominator polynomials (in s, highest power first) of ``H``."""
     if filt.n_states == 0:
         return np.array([filt.d[0, 0]]), np.array([1.0])
+    import scipy.signal
+
     num, den = scipy.signal.ss2tf(filt.a, filt.b, filt.c, filt.d)
     return np.atleast_1d(np.trim_zeros(num[0], "f")) if np.any(num) else np.array([0.0]), den
 
