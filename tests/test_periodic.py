@@ -769,3 +769,43 @@ def test_second_monodromy_is_taken_from_the_cache():
     del probe
     gc.collect()
     assert ref() is None
+
+
+def test_magnus_covariance_takes_the_multipliers_of_its_step_maps(driven):
+    """The Magnus covariance checks stability on the product of its own step maps (issue
+    27), not on a separate monodromy integration: none is made, and the multipliers are
+    the separate monodromy's to the integration's accuracy."""
+    from rotorrandom.periodic.lyapunov import step_maps
+    from rotorrandom.periodic.propagation import reduce_products
+
+    fresh = PeriodicSystem(driven.a, driven.b, driven.c)
+    covariance(fresh, steps=32)
+    assert not any(key[0] == "monodromy" for key in cache.cache_info(fresh).keys)
+    phi, _, _, _ = step_maps(fresh, 32)
+    ours = np.linalg.eigvals(reduce_products(phi))
+    theirs = floquet_multipliers(fresh)
+    np.testing.assert_allclose(np.sort_complex(ours), np.sort_complex(theirs), atol=1e-12)
+
+
+def test_eigenvalue_start_gives_the_maps_of_the_coefficient_norm_start():
+    """A stiff oscillator (300 rad per rad of azimuth): the step maps started from the
+    eigenvalues of A (issue 27) equal those started from the coefficient-norm bound,
+    16 times larger here (the cap), to 1e-10 of their largest entry."""
+    from rotorrandom.periodic.propagation import (
+        MAX_SUBSTEPS_PER_REV,
+        default_substeps_per_rev,
+        interval_maps,
+        starting_substeps_per_rev,
+    )
+
+    stiff = oscillator(30.0, 5.0, 300.0**2, 0.05 * 300.0**2, 1.0, 0.3).series(
+        [first_order_filter(BANDWIDTH)])
+    assert starting_substeps_per_rev(stiff) == 2048
+    assert default_substeps_per_rev(stiff) == MAX_SUBSTEPS_PER_REV
+    steps = 64
+    edges = 2 * np.pi * np.arange(steps + 1) / steps
+    ours = interval_maps(stiff, edges[:-1], edges[1:], starting_substeps_per_rev(stiff) // steps)
+    theirs = interval_maps(stiff, edges[:-1], edges[1:], default_substeps_per_rev(stiff) // steps)
+    for a, b in ((ours.transition, theirs.transition),
+                 (ours.noise_covariance, theirs.noise_covariance)):
+        assert np.abs(a - b).max() <= 1e-10 * np.abs(b).max()

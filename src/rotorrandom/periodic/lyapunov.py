@@ -27,17 +27,18 @@ import xarray as xr
 from rotorrandom.errors import InputError
 from rotorrandom.options import CovarianceMethod, Noise, check_option
 from rotorrandom.periodic.cache import memo
-from rotorrandom.periodic.floquet import require_confirmed_stable, require_stable
+from rotorrandom.periodic.floquet import require_confirmed_stable
 from rotorrandom.periodic.floquet_factor import (
     FloquetFactorisationError,
+    branch_from_mean,
     floquet_covariance,
     floquet_factors,
 )
 from rotorrandom.periodic.propagation import (
-    default_substeps_per_rev,
     interval_maps,
     prefix_sequence,
     reduce_sequence,
+    starting_substeps_per_rev,
 )
 from rotorrandom.periodic.spectral_lyapunov import (
     covariance_harmonics,
@@ -56,7 +57,9 @@ def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, flo
 
     Computed once per system and ``(steps, substeps)``
     (:mod:`rotorrandom.periodic.cache`); :func:`covariance` and
-    :func:`~rotorrandom.periodic.discretize` share them.
+    :func:`~rotorrandom.periodic.discretize` share them. The Magnus sub-steps start
+    from :func:`~rotorrandom.periodic.propagation.starting_substeps_per_rev` (the
+    eigenvalues of A) and are refined per step until the error estimate is met.
 
     Parameters
     ----------
@@ -76,7 +79,7 @@ def step_maps(system: Any, steps: int) -> tuple[np.ndarray, np.ndarray, int, flo
     error_estimate : float
         A-posteriori relative error estimate before extrapolation.
     """
-    per = -(-default_substeps_per_rev(system) // steps)
+    per = -(-starting_substeps_per_rev(system) // steps)
 
     def compute() -> tuple[np.ndarray, np.ndarray, int, float]:
         edges = 2 * np.pi * np.arange(steps + 1) / steps
@@ -170,9 +173,11 @@ def covariance(
             return _floquet_covariance(system, azimuth, steps)
         except FloquetFactorisationError:
             return _spectral_covariance(system, azimuth, steps)
-    require_stable(system)
     phi, q, per, estimate = step_maps(system, steps)
     phi_rev, w_rev = reduce_sequence(phi, q)
+    # the multipliers of the step maps' product (the monodromy of the same maps, so a
+    # separate monodromy integration is not needed), confirmed by the Hill matrix
+    _require_stable_monodromy(system, phi_rev)
     p0 = scipy.linalg.solve_discrete_lyapunov(phi_rev, w_rev)
     p0 = 0.5 * (p0 + p0.T)
     prefix_phi, prefix_q = prefix_sequence(phi[:-1], q[:-1])
@@ -198,6 +203,24 @@ def covariance(
         "integration_error_estimate": estimate,
     }
     return _dataset(system, t, p_t, c_t, mean_state, mean_output, steps, attrs)
+
+
+def _require_stable_monodromy(system: Any, monodromy: np.ndarray) -> None:
+    """:func:`~rotorrandom.periodic.floquet.require_stable` on a monodromy at hand.
+
+    The multipliers are its eigenvalues and their exponents are taken on the
+    branches of :func:`~rotorrandom.periodic.floquet_factor.branch_from_mean` (as
+    :func:`~rotorrandom.periodic.floquet.stability` does for its own monodromy), so
+    the Hill matrix's check is centred on the same exponent.
+    """
+    mult, vec = np.linalg.eig(monodromy)
+    mult = mult.astype(complex)
+    with np.errstate(divide="ignore"):
+        exps = np.log(mult) / (2 * np.pi)
+    finite = np.isfinite(exps)
+    exps[finite] = exps[finite] + 1j * branch_from_mean(
+        system, vec.astype(complex)[:, finite], exps[finite])
+    require_confirmed_stable(system, mult, exps)
 
 
 def _floquet_covariance(system: Any, azimuth: Any, steps: int) -> xr.Dataset:

@@ -60,6 +60,7 @@ __all__ = [
     "prefix_sequence",
     "reduce_products",
     "reduce_sequence",
+    "starting_substeps_per_rev",
     "substep_maps",
 ]
 
@@ -93,6 +94,43 @@ def default_substeps_per_rev(system: PeriodicSystem) -> int:
         A power of two in [512, 32768].
     """
     rho = float(np.linalg.norm(system.a, ord=2, axis=(1, 2)).sum())
+    count = max(MIN_SUBSTEPS_PER_REV, math.ceil(2 * np.pi * rho))
+    count = 1 << (count - 1).bit_length()
+    return min(count, MAX_SUBSTEPS_PER_REV)
+
+
+#: Azimuths at which the eigenvalues of A(t) are sampled for the starting step.
+SPECTRUM_AZIMUTHS = 32
+
+
+def starting_substeps_per_rev(system: PeriodicSystem) -> int:
+    """Starting Magnus sub-steps per revolution of the step maps (a power of two).
+
+    At least 512, and enough that ``h * rho <= 1`` with rho the largest eigenvalue
+    modulus of A(t) over :data:`SPECTRUM_AZIMUTHS` azimuths (the rule of the
+    time-varying step maps, :func:`rotorrandom.periodic.time_varying.step_maps`).
+    :func:`default_substeps_per_rev`'s coefficient-norm bound ``sum_k |a_k|`` is,
+    for a second-order system in first-order form, of the order of the squared
+    frequency, and overshoots the step that the error estimate asks for: the
+    20-element blade at mu = 0.3 (highest mode 2309/rev) gets 32768 there, where
+    16384 (this rule) already meets the estimate of :func:`interval_maps`
+    (1.9e-10 < 1e-9; the maps agree with those from 32768 to 1.8e-11 of their
+    largest entry). :func:`interval_maps` refines from here per interval, so
+    only the starting cost changes.
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        The system (its ``matrices``).
+
+    Returns
+    -------
+    int
+        A power of two in [512, 32768].
+    """
+    psi = 2 * np.pi * np.arange(SPECTRUM_AZIMUTHS) / SPECTRUM_AZIMUTHS
+    a, _, _, _ = system.matrices(psi)
+    rho = float(np.abs(np.linalg.eigvals(np.asarray(a).real)).max())
     count = max(MIN_SUBSTEPS_PER_REV, math.ceil(2 * np.pi * rho))
     count = 1 << (count - 1).bit_length()
     return min(count, MAX_SUBSTEPS_PER_REV)
