@@ -314,3 +314,46 @@ def test_evolutionary_estimate_from_records_matches_its_exact_expectation():
     z = (estimate["psd"].values - expected) / estimate["psd_standard_error"].values
     assert np.abs(z).max() < 4.5
     assert abs(float(np.mean(z))) < 1.0
+
+
+def test_batched_evolutionary_estimates_equal_the_frame_by_frame_loops():
+    """The short-time estimate (two real products) and its exact expectation (all frames
+    batched, issue 27) equal the former frame-by-frame loops, written out here, to
+    rounding."""
+    import scipy.signal
+
+    from rotorrandom.estimation.evolutionary import (
+        evolutionary_estimate,
+        expected_evolutionary_estimate,
+    )
+
+    rng = np.random.default_rng(4)
+    n, samples, length, h = 3, 300, 40, 0.05
+    omega = np.linspace(0.5, 20.0, 7)
+    records = rng.standard_normal((5, samples))
+    phi = 0.9 * np.eye(n) + 0.05 * rng.standard_normal((samples - 1, n, n))
+    root = rng.standard_normal((samples, n, n))
+    p = root @ np.swapaxes(root, 1, 2)
+    c = rng.standard_normal(n)
+    window = scipy.signal.windows.hann(length, sym=False)
+    phase = np.exp(-1j * np.outer(np.arange(length), omega) * h)
+    starts = np.arange(0, samples - length + 1, length // 2)
+    scale = h / (2 * np.pi * np.sum(window**2))
+    frames = records[:, starts[:, None] + np.arange(length)[None, :]] * window
+    spectra = np.abs(frames @ phase) ** 2 * scale
+    estimate = evolutionary_estimate(records, h, omega, frame_samples=length)
+    np.testing.assert_allclose(estimate["psd"].values, spectra.mean(axis=0), rtol=1e-13)
+    expected = np.empty((starts.size, omega.size))
+    for f, k in enumerate(starts):
+        lagged = np.zeros((length, length))
+        state = p[k:k + length] @ c
+        for j in range(length):
+            lagged[j, : j + 1] = state[: j + 1] @ c
+            if j + 1 < length:
+                state[: j + 1] = state[: j + 1] @ phi[k + j].T
+        cov = np.tril(lagged) + np.tril(lagged, -1).T
+        weighted = window[:, None] * cov * window[None, :]
+        expected[f] = np.real(np.einsum("jw,jl,lw->w", np.conj(phase), weighted, phase))
+    got = expected_evolutionary_estimate(phi, p, c, h, omega, frame_samples=length)
+    np.testing.assert_allclose(got, expected * scale, rtol=0,
+                               atol=1e-13 * np.abs(expected * scale).max())

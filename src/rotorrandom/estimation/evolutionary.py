@@ -96,8 +96,12 @@ def evolutionary_estimate(
     window = scipy.signal.windows.hann(n, sym=False)
     phase = np.exp(-1j * np.outer(np.arange(n), w) * h)  # (N, n_omega)
     index = starts[:, None] + np.arange(n)[None, :]
-    frames = x[:, index] * window  # (realization, frame, N)
-    spectra = np.abs(frames @ phase) ** 2 * h / (2 * np.pi * np.sum(window**2))
+    frames = (x[:, index] * window).reshape(-1, n)  # (realization * frame, N)
+    # two real products of one 2-D array (BLAS) instead of a real stack times a complex
+    # matrix, which numpy ran in its own loop (13 s of the run-down's 200 records)
+    real, imag = frames @ phase.real, frames @ phase.imag
+    spectra = (real**2 + imag**2).reshape(x.shape[0], starts.size, w.size)
+    spectra *= h / (2 * np.pi * np.sum(window**2))
     count = x.shape[0]
     return xr.Dataset(
         {
@@ -162,16 +166,18 @@ def expected_evolutionary_estimate(
     window = scipy.signal.windows.hann(n, sym=False)
     starts = _frames(p.shape[0], n, step)
     phase = np.exp(-1j * np.outer(np.arange(n), w) * h)
-    out = np.empty((starts.size, w.size))
-    for f, k in enumerate(starts):  # frames; within a frame the lags are batched
-        columns = p[k:k + n] @ c  # (N, n): P_l c for every l of the frame
-        lagged = np.zeros((n, n))  # lagged[j, l] = c Phi(j <- l) P_l c, j >= l
-        state = columns.copy()
-        for j in range(n):  # advance all columns l <= j to sample j
-            lagged[j, : j + 1] = state[: j + 1] @ c
-            if j + 1 < n:
-                state[: j + 1] = state[: j + 1] @ phi[k + j].T
-        cov = np.tril(lagged) + np.tril(lagged, -1).T
-        weighted = window[:, None] * cov * window[None, :]
-        out[f] = np.real(np.einsum("jw,jl,lw->w", np.conj(phase), weighted, phase))
+    # all frames at once, the lags of a frame in a loop over its N samples: frame f
+    # starts at sample k_f, and state[f, l] = c Phi(k_f + j <- k_f + l) P_{k_f + l}
+    # advances every column l <= j to sample j (N iterations, not frames x N)
+    index = starts[:, None] + np.arange(n)[None, :]  # (F, N)
+    state = p[index] @ c  # (F, N, n): P_l c for every l of every frame
+    lagged = np.zeros((starts.size, n, n))  # lagged[f, j, l] = c Phi(j <- l) P_l c, j >= l
+    for j in range(n):
+        lagged[:, j, : j + 1] = state[:, : j + 1] @ c
+        if j + 1 < n:
+            state[:, : j + 1] = state[:, : j + 1] @ np.swapaxes(phi[starts + j], 1, 2)
+    cov = np.tril(lagged) + np.swapaxes(np.tril(lagged, -1), 1, 2)
+    weighted = window[:, None] * cov * window[None, :]
+    # sum_jl conj(e_jw) W_jl e_lw through one batched product (W e), then the j sum
+    out = np.real(np.sum(np.conj(phase) * (weighted @ phase), axis=1))
     return out * h / (2 * np.pi * np.sum(window**2))
