@@ -240,14 +240,13 @@ def test_simulate_warns_when_the_difference_is_not_aliasing(monkeypatch):
     from rotorrandom.errors import RotorRandomWarning
     from rotorrandom.spectra import FirstOrder
 
-    real = ensemble.covariance
+    real = ensemble._continuous_variance
 
-    def scaled(system, **kwargs):
-        out = real(system, **kwargs)
-        return out.assign(mean_output_variance=out["mean_output_variance"] * 1.002,
-                          output_variance=out["output_variance"] * 1.002)
+    def scaled(system, fine_steps):
+        mean, by_azimuth = real(system, fine_steps)
+        return mean * 1.002, lambda count: by_azimuth(count) * 1.002
 
-    monkeypatch.setattr(ensemble, "covariance", scaled)
+    monkeypatch.setattr(ensemble, "_continuous_variance", scaled)
     eq = FlappingEquation.from_rotor(4.0, 0.3)
     with pytest.warns(RotorRandomWarning, match="not aliasing"):
         ensemble.simulate(eq, [FirstOrder(bandwidth=0.5)], revolutions=16, realizations=2,

@@ -269,3 +269,23 @@ def test_feed_through_and_marginal_stability_are_refused():
     with pytest.raises(UnstableSystemError):
         simulate(PeriodicSystem.constant([[-1e-12]], [[1.0]], [[1.0]]),
                  revolutions=16, realizations=4, rng=0)
+
+
+@pytest.mark.parametrize("mu", [0.3, 0.9 * BOUNDARY], ids=["mu=0.3", "mu=0.9*boundary"])
+def test_sampling_check_variance_is_the_periodic_covariance(mu):
+    """The sampling check's continuous variance (its time average from one azimuth, the
+    fine grid only when asked) equals the Floquet route of periodic.covariance, the one
+    the check called before (issue 27): the mean to 1e-12 of the peak, the values at
+    the azimuths to 1e-10 (C P C^T there against c~ Z c~^H: rounding of the stiff case
+    near the stability boundary, 1e-11 measured)."""
+    from rotorrandom.simulation.ensemble import _continuous_variance
+
+    system = flapping(mu).series([INPUT])
+    mean, by_azimuth = _continuous_variance(system, 256)
+    reference = covariance(system, steps=256, method="floquet")
+    want = np.asarray(reference["mean_output_variance"]).real
+    np.testing.assert_allclose(mean, want, rtol=0, atol=1e-12 * np.abs(want).max())
+    got = by_azimuth(64)
+    want = np.asarray(reference["output_variance"]).real[::4]
+    assert got.shape == want.shape == (64, system.n_outputs)
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-10 * np.abs(want).max())

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,6 +47,7 @@ from rotorrandom import units
 from rotorrandom.errors import InputError, RotorRandomWarning, user_stacklevel
 from rotorrandom.periodic import as_periodic_system, covariance, discretize
 from rotorrandom.periodic.floquet import require_stable_multipliers
+from rotorrandom.periodic.floquet_factor import FloquetFactorisationError, floquet_covariance
 from rotorrandom.periodic.propagation import prefix_sequence
 from rotorrandom.progress import stage
 from rotorrandom.randomness import RandomArgument, as_seed_sequence
@@ -227,6 +228,52 @@ def _with_filters(system: Any, inputs: Sequence[Any]) -> Any:
 SAMPLING_TOLERANCE = 1e-3
 
 
+def _continuous_variance(system: Any, fine_steps: int
+                         ) -> tuple[np.ndarray, Callable[[int], np.ndarray]]:
+    """The continuous output variance's time average, and its values on a grid later.
+
+    By the Floquet factorisation
+    (:func:`~rotorrandom.periodic.floquet_factor.floquet_covariance`), else the
+    spectral route of :func:`rotorrandom.periodic.covariance` on ``fine_steps``
+    azimuths: independent of the time stepping that :func:`_check_sampling` checks.
+    The factorisation's time average is exact whatever the azimuths asked for, so it
+    is asked at one azimuth, and at a grid only when the check needs it (the
+    20-element blade: 2048 azimuths cost 1 s of a 2 s covariance). No stability
+    confirmation by the Hill matrix here: the caller has required the
+    discretisation's own multipliers to be stable
+    (:meth:`EnsembleProblem.from_discrete`), and the Hill check cost more than the
+    covariance (3.5 s on that blade).
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        The stable system, driven by unit white noise.
+    fine_steps : int
+        Azimuths of the finest grid that ``by_azimuth`` may be asked for.
+
+    Returns
+    -------
+    mean : ndarray (p,)
+        Time average of the output variances.
+    by_azimuth : callable
+        ``by_azimuth(count) -> ndarray (count, p)``: the output variances at
+        ``2 pi k / count`` (``count`` dividing ``fine_steps``).
+    """
+    try:
+        first = floquet_covariance(system, [0.0])
+    except FloquetFactorisationError:
+        fine = covariance(system, steps=fine_steps, method="spectral")
+        values = np.asarray(fine["output_variance"], dtype=float)
+        return (np.asarray(fine["mean_output_variance"], dtype=float),
+                lambda count: values[:: fine_steps // count])
+
+    def by_azimuth(count: int) -> np.ndarray:
+        out = floquet_covariance(system, 2 * np.pi * np.arange(count) / count).output
+        return np.real(np.diagonal(out, axis1=1, axis2=2))
+
+    return np.asarray(first.mean_output_variance, dtype=float).real, by_azimuth
+
+
 def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
     """Refuse a ``steps_per_rev`` too small for the time-averaged variance (issue 15).
 
@@ -236,7 +283,7 @@ def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
     so it equals the time average ``P_0`` only up to the harmonics of P at
     multiples of N, which alias into it. The exact P at the N azimuths (the
     discrete periodic Lyapunov solution of the exact discretisation) is compared
-    with ``P_0`` from :func:`rotorrandom.periodic.covariance` on a fine grid; when
+    with ``P_0`` of the continuous system (:func:`_continuous_variance`); when
     they differ by more than :data:`SAMPLING_TOLERANCE` the estimate would be of
     another quantity (0.33 and 0.86 against 0.74 at N = 1, 2 for eq. 3.1.1; issue
     15), so the call is refused with the smallest power of two that suffices. When
@@ -252,21 +299,19 @@ def _check_sampling(system: Any, problem: EnsembleProblem) -> None:
     sampled = np.einsum("kpn,knm,kpm->p", problem.output, problem.stationary_covariance,
                         problem.output) / steps
     fine_steps = max(256, 4 * steps)
-    # the periodic Lyapunov solution by the Floquet factorisation (else the spectral,
-    # frequency-lifted one): independent of the time stepping being checked; on the
-    # 20-element blade in forward flight the spectral route was 15 times faster than
-    # Magnus at 4 x 512 steps (4 s against 66 s, agreeing to 1e-6), the Floquet route
-    # faster again (0.3 s against 0.44 s on the 8-element system, agreeing to 3.5e-10)
-    fine = covariance(system, steps=fine_steps, method="auto")
-    mean = np.asarray(fine["mean_output_variance"], dtype=float)
-    by_azimuth = np.asarray(fine["output_variance"], dtype=float)
+    mean, by_azimuth = _continuous_variance(system, fine_steps)
     error = np.abs(sampled - mean) / np.maximum(np.abs(mean), np.finfo(float).tiny)
     if error.max() <= SAMPLING_TOLERANCE:
         return
+    # the candidates 2, 4, ..., 256 that divide fine_steps are all sub-grids of one
+    # grid of `coarsest` azimuths: P(psi) there, and only now that it is needed
+    candidates = [n for n in (2**j for j in range(1, 9)) if fine_steps % n == 0]
+    coarsest = max(candidates, default=1)
+    values = by_azimuth(coarsest)
     needed = next(
-        (n for n in (2**j for j in range(1, 9)) if fine_steps % n == 0
-         and (np.abs(by_azimuth[:: fine_steps // n].mean(axis=0) - mean)
-              <= SAMPLING_TOLERANCE * np.abs(mean)).all()),
+        (n for n in candidates
+         if (np.abs(values[:: coarsest // n].mean(axis=0) - mean)
+             <= SAMPLING_TOLERANCE * np.abs(mean)).all()),
         fine_steps,
     )
     if needed <= steps:
