@@ -293,19 +293,19 @@ def substep_maps(
     hh = h[:, None, None, None]
     a1 = a1.reshape(*shape, n, n)
     a2 = a2.reshape(*shape, n, n)
-    # fourth-order Magnus exponent h (A1 + A2)/2 + sqrt(3)/12 h^2 [A2, A1]
-    m_mean = 0.5 * hh * (a1 + a2)
-    m_comm = _COMM * hh**2 * (a2 @ a1 - a1 @ a2)
     if not noise:
-        return expm_batched(m_mean + m_comm), None
+        # fourth-order Magnus exponent h (A1 + A2)/2 + sqrt(3)/12 h^2 [A2, A1]
+        return expm_batched(0.5 * hh * (a1 + a2) + _COMM * hh**2 * (a2 @ a1 - a1 @ a2)), None
     b1 = b1.reshape(*shape, n, -1)
     b2 = b2.reshape(*shape, n, -1)
     if structured:
+        # (the exponent is formed after the balancing only: the unbalanced one, formed
+        # first before, was discarded, two of the sub-step's ~30 n^3 products)
         scale = _balancing(a1, a2)
         a1, a2 = a1 / scale[:, None] * scale, a2 / scale[:, None] * scale
         b1, b2 = b1 / scale[:, None], b2 / scale[:, None]
-        m_mean = 0.5 * hh * (a1 + a2)
-        m_comm = _COMM * hh**2 * (a2 @ a1 - a1 @ a2)
+    m_mean = 0.5 * hh * (a1 + a2)
+    m_comm = _COMM * hh**2 * (a2 @ a1 - a1 @ a2)
     b1t = np.swapaxes(b1, -1, -2)
     b2t = np.swapaxes(b2, -1, -2)
     # the same exponent for the augmented matrix M = [[A, G], [0, -A^T]]: the
