@@ -127,8 +127,10 @@ def test_coupling_graph_joins_the_pairs_above_the_limit():
     f[2, 0, 2] = 0.5  # harmonic +1 couples mode 2 (100/rev) to mode 0: size 0.5 / 99
     f[2, 0, 1] = 0.5  # harmonic +1 couples the conjugate pair 1 <-> 0: size 0.5 / |i - 2i|
     joined = coupling_graph(lam, f, 0.05)
-    assert joined[0, 1] and joined[1, 0]
-    assert not joined[0, 2] and not joined[2, 0]
+    assert joined[0, 1]
+    assert joined[1, 0]
+    assert not joined[0, 2]
+    assert not joined[2, 0]
 
 
 def test_nearly_defective_a0_is_refused_and_floquet_factors_falls_back():
