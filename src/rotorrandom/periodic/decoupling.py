@@ -178,7 +178,8 @@ def _components(joined: np.ndarray, lam: np.ndarray) -> list[np.ndarray]:
 
 
 def _block_diagonal(
-    lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int
+    lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
+    partner: np.ndarray,
 ) -> tuple[int, np.ndarray, np.ndarray, int]:
     """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved."""
     K, n = f_coeffs.shape[0] // 2, lam.size
@@ -191,7 +192,7 @@ def _block_diagonal(
         f_fft = np.zeros((M, n, n), dtype=complex)
         f_fft[ks % M] = f_coeffs
         f_t = _samples(f_fft)
-        s_t, passes = _fixed_point(lam, f_t, off, clusters)
+        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner)
         g_t = f_t + f_t @ s_t
         d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
         if max(_tail(_series(s_t)), _tail(_series(d_t))) <= _TAIL:
@@ -199,6 +200,27 @@ def _block_diagonal(
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
+
+
+def _conjugates(lam: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The index of each mode's complex conjugate (itself for a real mode).
+
+    LAPACK's real eigensolver returns a complex pair as consecutive columns with
+    exactly conjugate eigenvalues and eigenvectors; anything else is refused.
+    """
+    n = lam.size
+    partner = np.arange(n)
+    j = 0
+    while j < n:
+        if lam[j].imag != 0.0:
+            if (j + 1 >= n or lam[j + 1] != np.conj(lam[j])
+                    or not np.array_equal(v[:, j + 1], np.conj(v[:, j]))):
+                raise DecouplingError("A_0's eigenvalues are not in exact conjugate pairs")
+            partner[j], partner[j + 1] = j + 1, j
+            j += 2
+        else:
+            j += 1
+    return partner
 
 
 def _series(values: np.ndarray) -> np.ndarray:
@@ -220,42 +242,61 @@ def _tail(coeffs: np.ndarray) -> float:
 
 
 def _fixed_point(
-    lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray]
+    lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
+    partner: np.ndarray,
 ) -> tuple[np.ndarray, int]:
     """The decoupling S(t) on the grid, by fixed-point passes in the harmonic domain.
 
     One pass is ``S <- L^-1 ([F (I + S)]_ob - S [F (I + S)]_bd)`` (module docstring),
-    ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic: one
-    batched n x n product and two FFTs of the grid. It contracts linearly (about
-    0.25 a pass on the packaged blade, whose clusters are joined above a
-    first-order coupling of 0.05).
+    ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic. A is
+    real, so with ``partner`` the conjugate of each mode ``S_{i' j'} = conj(S_ij)``:
+    only one column of each conjugate pair is computed (one batched n x n/2
+    product and two FFTs a pass). It contracts linearly (about 0.25 a pass on the
+    packaged blade, whose clusters are joined above a first-order coupling of 0.05).
     """
-    M = f_t.shape[0]
+    M, n = f_t.shape[:2]
+    kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
+    col = np.full(n, -1)
+    col[kept] = np.arange(kept.size)
     q = np.fft.fftfreq(M, 1.0 / M)
-    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, :])[None]
-    inv = np.where(off[None], 1.0 / np.where(off[None], divisor, 1.0), 0.0)
-    rows, cols = np.nonzero(~off)  # the diagonal blocks' entries
+    off_k = off[:, kept]
+    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
+    inv = np.where(off_k[None], 1.0 / np.where(off_k[None], divisor, 1.0), 0.0)
+    rows, cols = np.nonzero(~off_k)  # the diagonal blocks' entries (kept columns)
     blocks = [c for c in clusters if c.size > 1]
-    diag = np.arange(f_t.shape[1])
-    s = np.zeros_like(f_t)
+    f_k = np.ascontiguousarray(f_t[:, :, kept])
+
+    def column(x: np.ndarray, k: int) -> np.ndarray:
+        """Column k of the full matrix from the kept columns x (M, n, kept)."""
+        return x[:, :, col[k]] if col[k] >= 0 else np.conj(x[:, partner, col[partner[k]]])
+
+    s = np.zeros((M, n, kept.size), dtype=complex)
     change = scale = best = last = np.inf
     slow = 0
     for passes in range(1, MAX_PASSES + 1):
         g = f_t @ s
-        g += f_t  # F (I + S)
-        d = g[:, diag, diag]
-        blocks_d = [g[:, c[:, None], c[None, :]] for c in blocks]
-        g[:, rows, cols] = 0.0  # its off-block part, less S times its diagonal blocks:
-        g -= s * d[:, None, :]  # the one-mode blocks (and, for now, the blocks' diagonals)
-        for c, dc in zip(blocks, blocks_d, strict=True):
-            g[:, :, c] += s[:, :, c] * d[:, None, c] - s[:, :, c] @ dc
+        g += f_k  # F (I + S), kept columns
+        d = g[:, kept, np.arange(kept.size)]  # its diagonal at the kept columns
+        products = []
+        for c in blocks:  # S D on a block's kept columns: all of the block's columns of S
+            mine = c[col[c] >= 0]
+            s_c = np.stack([column(s, k) for k in c], axis=-1)  # (M, n, |c|)
+            d_c = np.stack([column(g, k)[:, c] for k in mine], axis=-1)  # (M, |c|, mine)
+            products.append((col[mine], s_c @ d_c - s[:, :, col[mine]] * d[:, None, col[mine]]))
+        g[:, rows, cols] = 0.0  # the off-block part, less S times the diagonal blocks
+        g -= s * d[:, None, :]
+        for where, extra in products:
+            g[:, :, where] -= extra
         new = _samples(_series(g) * inv)
         moved = np.abs(new - s).max(axis=0)
         change = float(moved.max())
         s = new
         scale = max(float(np.abs(s).max()), 1.0)
         if change <= FIXED_POINT_TOL * scale:
-            return s, passes
+            full = np.empty((M, n, n), dtype=complex)
+            for k in range(n):
+                full[:, :, k] = column(s, k)
+            return full, passes
         slow = slow + 1 if change > _SLOW_RATE * last else 0
         best, last = min(best, change), change
         if not np.isfinite(change) or change > _GROWTH * best or slow >= 3:
@@ -263,7 +304,7 @@ def _fixed_point(
             # harmonic beyond K): the entry that grows most names the pair to join
             i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
                                     moved.shape)
-            raise _ResonanceError(int(i), int(j))
+            raise _ResonanceError(int(i), int(kept[j]))
     raise DecouplingError(
         f"the slow-fast decoupling did not converge in {passes} passes (last change "
         f"{change:.2g} of {scale:.2g})"
@@ -392,12 +433,12 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
     f_coeffs = v_inv @ a @ v
     f_coeffs[K] = 0.0
     joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT if gap is None else gap)
-    partner = np.argmin(np.abs(lam[None, :] - np.conj(lam)[:, None]), axis=1)
+    partner = _conjugates(lam, v)
     M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
-            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M)
+            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner)
             break
         except _ResonanceError as resonance:
             i, j = resonance.pair
