@@ -1,27 +1,23 @@
-"""Benchmark: the blade in forward flight at real size (issue 11, item 3).
+"""Benchmark: the blade in forward flight at real size (issues 11 and 27).
 
 ``forward_flight_rms`` for the packaged articulated blade (``articulated`` case:
-its blade and its gust) at advance ratio 0.3, as a user calls it:
+its blade and its gust) at advance ratio 0.3 with reverse flow, as a user calls it:
 
-1. the exact route (all modes, the harmonic-domain periodic Lyapunov equation,
-   the default) at 10, 20, 40, 80 elements, and the cost exponent in m fitted
-   over 10-80 elements (targets: 40 elements < 5 s, 80 < 60 s);
-2. the modal route with 6 hover modes (``modes=6``, with the quasi-static and
-   resonant corrections of the discarded modes): its time and its largest relative error in the RMS
-   joint moment over the joints against the exact route (target 1 %), the same
-   error relative to the largest RMS moment, the joints above 1 %, and the
-   fewest modes that meet 1 % at every joint;
-3. the previous route, ``covariance_method="magnus"`` (time stepping at the rate of
-   the highest mode), where affordable (10 and 20 elements, one BLAS thread only:
-   with the default threads on a loaded 2-core machine it took 88 s and 704 s):
-   its time, the ratio, and the agreement of the two.
+1. the default route (``covariance_method="auto"``: the Floquet factorisation, which
+   for this stiff system comes from the slow-fast decoupling of
+   ``periodic/decoupling.py``) against the previous default, the harmonic-domain
+   periodic Lyapunov equation (``"spectral"``), at 10, 20, 40, 80 elements: times,
+   ratio, agreement, and the cost exponent in m of both (issue 27's targets: 40
+   elements < 2 s, 80 < 20 s);
+2. at mu = 0.8, 20 and 40 elements, the same pair (target 40 elements < 5 s);
+3. the modal route with 6 hover modes (``modes=6``, with the quasi-static and
+   resonant corrections of the discarded modes): its time and its largest relative
+   error in the RMS joint moment against the exact route (target 1 %).
 
-Each time is the best of a few calls on a fresh model (the periodic solvers cache
-per system; a new call builds a new system). :func:`_timing.thread_comparison` runs
-the whole benchmark at the default BLAS threads and again with one, each beside a busy
-process it starts, and prints the ratios of the labelled timings. The Magnus route is
-timed in the one-thread run only (with default threads it is the slow route the
-issue measured).
+``--quick``: 10 and 20 elements, mu = 0.3 only. Each time is one call on a fresh
+model (the periodic solvers cache per system). :func:`_timing.thread_comparison` runs
+the whole benchmark at the default BLAS threads and with one, alternated, each beside
+a busy process it starts, and prints the ratios of the labelled timings.
 
 Run: ``python -m benchmarks`` or ``.venv/bin/python benchmarks/bench_forward_flight.py``.
 """
@@ -29,6 +25,7 @@ Run: ``python -m benchmarks`` or ``.venv/bin/python benchmarks/bench_forward_fli
 from __future__ import annotations
 
 import os
+import sys
 import time
 
 import numpy as np
@@ -39,17 +36,9 @@ from rotorrandom.cases.bending import load_blade_case
 
 ADVANCE_RATIO = 0.3
 ELEMENTS = (10, 20, 40, 80)
-MAGNUS_ELEMENTS = (10, 20)
+QUICK_ELEMENTS = (10, 20)
+HIGH_MU_ELEMENTS = (20, 40)
 MODES = 6
-
-
-def timed(fn, repeat: int):
-    best, out = np.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def relative_errors(got, want) -> np.ndarray:
@@ -58,69 +47,60 @@ def relative_errors(got, want) -> np.ndarray:
     return np.abs(np.asarray(got)[keep] - want[keep]) / want[keep]
 
 
-def max_relative_error(got, want) -> float:
-    return float(relative_errors(got, want).max())
+def timed_call(blade, gust, m: int, mu: float, **kwargs):
+    t0, c0 = time.perf_counter(), time.process_time()
+    out = forward_flight_rms(blade.discretize(m), gust, mu, **kwargs)
+    return time.perf_counter() - t0, time.process_time() - c0, out
 
 
-def modes_for_one_percent(model, gust, exact) -> int:
-    for n in range(MODES, model.elements + 1):
-        got = forward_flight_rms(model, gust, ADVANCE_RATIO, modes=n)
-        if max_relative_error(got.rms_moment, exact.rms_moment) <= 0.01:
-            return n
-    return model.elements
+def agreement(got, want) -> float:
+    """Largest difference over RMS deflections and moments, relative to each one's peak."""
+    worst = 0.0
+    for name in ("rms_deflection", "rms_moment"):
+        x, y = np.asarray(got[name]), np.asarray(want[name])
+        worst = max(worst, float(np.abs(x - y).max() / np.abs(y).max()))
+    return worst
 
 
-def run(label: str, magnus: bool) -> None:
+def run(label: str, elements: tuple[int, ...], high_mu: tuple[int, ...]) -> None:
     built = load_blade_case("articulated").build()
     blade, gust = built.blade, built.gust_spectrum
     print(f"\n== {label} ==")
-    print(" m   exact [s]  modes=6 [s]  6 modes: max rel err  /max moment  joints>1%  "
-          "modes for 1%  magnus [s]  ratio  |exact-magnus|/exact")
-    times = []
-    for m in ELEMENTS:
-        repeat = 3 if m <= 20 else 1
-
-        def exact(m=m):
-            return forward_flight_rms(blade.discretize(m), gust, ADVANCE_RATIO)
-
-        def modal(m=m):
-            return forward_flight_rms(blade.discretize(m), gust, ADVANCE_RATIO, modes=MODES)
-
-        t_exact, ref = timed(exact, repeat)
-        t_modal, trunc = timed(modal, 3)
-        record(f"forward_flight_rms exact, {m} elements", t_exact)
-        record(f"forward_flight_rms modes=6, {m} elements", t_modal)
-        rel = relative_errors(trunc.rms_moment, ref.rms_moment)
-        moment = ref.rms_moment.values
-        of_max = float(np.max(np.abs(trunc.rms_moment.values - moment)) / moment.max())
-        need = modes_for_one_percent(blade.discretize(m), gust, ref)
-        times.append(t_exact)
-        line = (f"{m:3d}  {t_exact:9.2f}  {t_modal:11.3f}  {rel.max():19.2e}  {of_max:11.2e}  "
-                f"{int(np.sum(rel > 0.01)):6d}/{rel.size:<3d} {need:11d}")
-        if magnus and m in MAGNUS_ELEMENTS:
-            t_mag, mag = timed(
-                lambda m=m: forward_flight_rms(
-                    blade.discretize(m), gust, ADVANCE_RATIO, covariance_method="magnus"
-                ),
-                1,
-            )
-            agree = max(
-                max_relative_error(ref.rms_moment, mag.rms_moment),
-                max_relative_error(ref.rms_deflection, mag.rms_deflection),
-            )
-            line += f"  {t_mag:10.2f}  {t_mag / t_exact:5.1f}  {agree:.1e}"
-        print(line, flush=True)
-    slope = np.polyfit(np.log(ELEMENTS), np.log(times), 1)[0]
-    print(f"cost exponent in m (least squares, {ELEMENTS[0]}-{ELEMENTS[-1]} elements): "
-          f"{slope:.2f}")
-    print(f"targets: 40 elements {times[2]:.1f} s (< 5 s), 80 elements {times[3]:.1f} s (< 60 s)")
+    print(" mu    m  default [s] (cpu)  route     spectral [s] (cpu)  ratio  agreement  "
+          "modes=6 [s]  6 modes: max rel err")
+    for mu, sizes in ((ADVANCE_RATIO, elements), (0.8, high_mu)):
+        times, previous = [], []
+        for m in sizes:
+            wall, cpu, ref = timed_call(blade, gust, m, mu)
+            s_wall, s_cpu, spec = timed_call(blade, gust, m, mu, covariance_method="spectral")
+            record(f"forward_flight_rms default, mu = {mu}, {m} elements", wall)
+            record(f"forward_flight_rms spectral, mu = {mu}, {m} elements", s_wall)
+            route = ref.attrs["covariance_method"]
+            line = (f"{mu:3.1f}  {m:3d}  {wall:7.2f} ({cpu:6.2f})  {route:8s}"
+                    f"  {s_wall:8.2f} ({s_cpu:6.2f})  {s_wall / wall:5.1f}"
+                    f"  {agreement(ref, spec):.1e}")
+            if mu == ADVANCE_RATIO:
+                m_wall, _, trunc = timed_call(blade, gust, m, mu, modes=MODES)
+                record(f"forward_flight_rms modes=6, {m} elements", m_wall)
+                rel = relative_errors(trunc.rms_moment, ref.rms_moment)
+                line += f"  {m_wall:10.3f}  {rel.max():.2e}"
+            print(line, flush=True)
+            times.append(wall)
+            previous.append(s_wall)
+        if len(sizes) > 2:
+            slope = np.polyfit(np.log(sizes), np.log(times), 1)[0]
+            slope_s = np.polyfit(np.log(sizes), np.log(previous), 1)[0]
+            print(f"cost exponent in m, mu = {mu} ({sizes[0]}-{sizes[-1]} elements): default "
+                  f"{slope:.2f}, spectral {slope_s:.2f}")
 
 
 def main() -> None:
     label = current_run() or "this run"
-    print(f"forward_flight_rms, articulated case, mu = {ADVANCE_RATIO}; load "
+    quick = "--quick" in sys.argv
+    print(f"forward_flight_rms, articulated case, reverse flow; load "
           f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
-    run(f"{label} BLAS threads", magnus=label == "one")
+    run(f"{label} BLAS threads", QUICK_ELEMENTS if quick else ELEMENTS,
+        () if quick else HIGH_MU_ELEMENTS)
 
 
 if __name__ == "__main__":
