@@ -67,14 +67,16 @@ COUPLING_LIMIT = 0.05
 FIXED_POINT_TOL = 1e-14
 #: Largest number of fixed-point passes.
 MAX_PASSES = 60
-_TRACE = False
 #: A pass whose change exceeds the smallest change so far this many times diverges.
 _GROWTH = 8.0
 #: Three passes in a row each reducing the change by less than this factor: a
 #: near-resonance slows the fixed point, and its pair is joined as for a divergence.
 _SLOW_RATE = 0.7
-#: Largest number of cluster merges after a divergence.
-_MAX_MERGES = 4
+#: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
+#: needs none; at mu = 0.8 the low modes couple up to 90/rev through the reverse-flow
+#: harmonics, the merges run on and the Magnus monodromy is cheaper (a failed attempt
+#: costs 1.8 s at 20 elements).
+_MAX_MERGES = 2
 #: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
 _GRID_FACTOR = 4
 #: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
@@ -442,8 +444,6 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
             break
         except _ResonanceError as resonance:
             i, j = resonance.pair
-            if _TRACE:
-                print("merge", i, j, lam[i], lam[j])
             joined[[i, j, partner[i], partner[j]], [j, i, partner[j], partner[i]]] = True
     else:
         raise DecouplingError(
