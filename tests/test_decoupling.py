@@ -82,6 +82,17 @@ def test_multipliers_equal_the_magnus_monodromy(seed):
     assert got.residual < decoupling.RESIDUAL_TOL
 
 
+def test_a_cluster_of_two_close_fast_modes_and_its_conjugate():
+    """Fast modes 1.5/rev apart (150 and 151.5/rev) couple at first order: one cluster
+    at +150/rev stepped at its own rate after the shift, its conjugate cluster at
+    -150/rev filled by symmetry (the fixed point keeps one column of each pair)."""
+    system = stiff_system(3, fast=(150.0, 151.5, 400.0))
+    got = decoupled_factors(system.a, 64)
+    assert any(c.size == 2 for c in got.clusters)  # the close pair, and its conjugate
+    want = _magnus_factors(system, 64, default_substeps_per_rev(system))
+    assert matched_multiplier_error(np.exp(2 * np.pi * got.exponents), want.multipliers) < 1e-9
+
+
 @pytest.mark.parametrize("seed", [0, 1])
 def test_covariance_from_the_decoupled_factors_equals_spectral_and_magnus(seed):
     system = stiff_system(seed)

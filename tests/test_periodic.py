@@ -275,7 +275,7 @@ def test_constant_discretize_is_expm_and_van_loan_integral():
     np.testing.assert_allclose(disc.noise_covariance[5], q_ref, rtol=1e-10, atol=1e-13)
     L = disc.noise_cholesky
     np.testing.assert_allclose(L @ np.swapaxes(L, 1, 2), disc.noise_covariance, atol=1e-13)
-    assert np.all(np.triu(L[0], 1) == 0)
+    np.testing.assert_allclose(L, np.swapaxes(L, 1, 2), atol=1e-15)
 
 
 # ------------------------------------------------------------------ Floquet
@@ -466,8 +466,25 @@ def test_square_root_of_singular_covariance():
     q = np.stack([v @ v.T, np.zeros((3, 3)), np.diag([1.0, 0.0, 4.0])])
     L = psd_square_root(q)
     np.testing.assert_allclose(L @ np.swapaxes(L, 1, 2), q, atol=1e-14)
-    assert np.all(np.triu(L, 1) == 0)
-    assert np.all(np.diagonal(L, axis1=1, axis2=2) >= 0)
+    np.testing.assert_allclose(L, np.swapaxes(L, 1, 2), atol=1e-15)
+    # closed forms: v v^T / |v| for the rank-one matrix, the root of each diagonal entry
+    np.testing.assert_allclose(L[0], v @ v.T / np.linalg.norm(v), atol=1e-15)
+    np.testing.assert_allclose(L[2], np.diag([1.0, 0.0, 2.0]), atol=1e-15)
+
+
+def test_square_root_of_a_nearly_singular_covariance_is_continuous():
+    """A 1e-14 change of a nearly singular Q (eigenvalues 1, 3e-7, 1e-12, 0) moves the
+    root by at most about its square root, 1e-7 (Holder-1/2 continuity of the
+    symmetric root), so a seed draws the same record to that level: the triangular
+    factor it replaced moved by O(1) (its columns followed the rounding of the first,
+    barely excited states)."""
+    rng = np.random.default_rng(27)
+    basis, _ = np.linalg.qr(rng.normal(size=(6, 6)))
+    q = basis @ np.diag([1.0, 3e-7, 1e-12, 0.0, 0.0, 0.0]) @ basis.T
+    sym = rng.normal(size=(6, 6))
+    moved = q + 1e-14 * (sym + sym.T)
+    change = np.abs(psd_square_root(moved) - psd_square_root(q)).max()
+    assert change < 3e-7
 
 
 # ------------------------------------------------------------------ errors

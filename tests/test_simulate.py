@@ -73,7 +73,13 @@ def test_psd_matches_harmonic_transfer(ensemble):
     # ~97 bins, correlated by the Hann window: max |z| < 4.5; Welch window bias at
     # resolution 1/32 per rev is < 0.3 % of S here, below 1/4 of the ~1.5 % error
     assert np.max(np.abs(z)) < 4.5
-    assert abs(z.mean()) < 4.0 / np.sqrt(band.sum() / 2)  # 2 bins per independent value
+    # the mean of z: 2 bins per independent value (Hann), and the records are
+    # cyclostationary, so bins 1/rev apart are correlated (spectral correlation at the
+    # cyclic frequencies 1, 2 per rev): the band 0-3 per rev holds 3 such copies of
+    # each value. 4 sigma of the mean of the independent ones. (Over seeds 7-9 the mean
+    # spread by 0.3-0.4, not the 0.14 that independent bins would give.)
+    independent = band.sum() / 2 / 3
+    assert abs(z.mean()) < 4.0 / np.sqrt(independent)
     assert ds.psd.attrs["sides"] == "two"
     assert ds.attrs["frequency_unit"] == "per rev"
 

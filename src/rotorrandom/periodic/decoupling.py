@@ -282,6 +282,8 @@ def _fixed_point(
         products = []
         for c in blocks:  # S D on a block's kept columns: all of the block's columns of S
             mine = c[col[c] >= 0]
+            if mine.size == 0:  # the conjugate of a block whose kept columns are done
+                continue
             s_c = np.stack([column(s, k) for k in c], axis=-1)  # (M, n, |c|)
             d_c = np.stack([column(g, k)[:, c] for k in mine], axis=-1)  # (M, |c|, mine)
             products.append((col[mine], s_c @ d_c - s[:, :, col[mine]] * d[:, None, col[mine]]))

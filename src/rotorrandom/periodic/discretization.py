@@ -28,13 +28,18 @@ __all__ = ["DiscretePeriodic", "discretize", "psd_square_root"]
 
 
 def psd_square_root(covariance: np.ndarray) -> np.ndarray:
-    """Lower-triangular L with ``L L^T = Q`` for (possibly singular) PSD Q, batched.
+    """The symmetric square root ``L = Q^(1/2)`` (``L L^T = Q``) of PSD Q, batched.
 
     ``Q = V diag(lam) V^T`` (``numpy.linalg.eigh``, negative rounding-level
-    eigenvalues clipped to 0) gives ``S = V diag(sqrt(lam))``; the QR factorisation
-    ``S^T = U R`` gives ``Q = R^T R``, so ``L = R^T`` (rows of R sign-fixed so
-    diag(L) >= 0). Unlike ``numpy.linalg.cholesky`` this works for the
-    rank-deficient Q of a system whose noise enters only some states.
+    eigenvalues clipped to 0) gives ``L = V diag(sqrt(lam)) V^T``, which works for
+    the rank-deficient Q of a system whose noise enters only some states. The
+    symmetric root is a matrix function of Q, so it is unique and continuous
+    (``|A^(1/2) - B^(1/2)| <= |A - B|^(1/2)``): records drawn with one seed move by
+    about the square root of a change in Q, never more. A triangular
+    (Cholesky-like) factor of a nearly singular Q is not: its columns are set by
+    the rounding-level Schur complements of the first, barely excited states, so a
+    1e-14 change of Q (another BLAS, a thread count, a sub-step rule) redrew the
+    whole record of the 20-element blade (issue 27, the simulate step maps).
 
     Parameters
     ----------
@@ -44,13 +49,12 @@ def psd_square_root(covariance: np.ndarray) -> np.ndarray:
     Returns
     -------
     ndarray (..., n, n)
-        Lower-triangular L with non-negative diagonal, ``L L^T = Q`` to rounding.
+        Symmetric L with ``L L^T = Q`` to rounding.
     """
     lam, vec = np.linalg.eigh(covariance)
     root = vec * np.sqrt(np.clip(lam, 0.0, None))[..., None, :]
-    _, r = np.linalg.qr(np.swapaxes(root, -1, -2))
-    sign = np.where(np.diagonal(r, axis1=-2, axis2=-1) < 0, -1.0, 1.0)
-    return np.swapaxes(r * sign[..., :, None], -1, -2)
+    out = root @ np.swapaxes(vec, -1, -2)
+    return 0.5 * (out + np.swapaxes(out, -1, -2))
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,7 +76,9 @@ class DiscretePeriodic:
     noise_covariance : ndarray (steps, n, n)
         ``Q_k``.
     noise_cholesky : ndarray (steps, n, n)
-        Lower-triangular square roots of ``Q_k`` (robust for singular Q_k).
+        Square roots of ``Q_k`` (:func:`psd_square_root`: symmetric, unique and
+        continuous in Q_k, also for singular Q_k; the name is kept from the
+        triangular factor it replaced).
     output : ndarray (steps, p, n)
         C at each step's start azimuth.
     substeps : int
