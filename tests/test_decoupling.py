@@ -93,6 +93,23 @@ def test_a_cluster_of_two_close_fast_modes_and_its_conjugate():
     assert matched_multiplier_error(np.exp(2 * np.pi * got.exponents), want.multipliers) < 1e-9
 
 
+def test_repeated_multipliers_of_identical_uncoupled_blocks():
+    """Two identical copies of a stiff system side by side (two blades, no coupling):
+    every multiplier twice, A_0's eigenvalues twice; the copies are never joined (no
+    coupling between them) and each one's modes come out as for the system alone."""
+    one = stiff_system(0)
+    n = one.n_states
+    a = np.zeros((one.a.shape[0], 2 * n, 2 * n), dtype=complex)
+    a[:, :n, :n] = one.a
+    a[:, n:, n:] = one.a
+    got = np.exp(2 * np.pi * decoupled_factors(a, 64).exponents)
+    want = _magnus_factors(one, 64, default_substeps_per_rev(one)).multipliers
+    assert matched_multiplier_error(got, np.concatenate([want, want])) < 1e-9
+    # each multiplier twice
+    distance = np.abs(got[:, None] - got[None, :]) + np.eye(2 * n)
+    assert np.all(np.sort(distance, axis=1)[:, 0] < 1e-9)
+
+
 @pytest.mark.parametrize("seed", [0, 1])
 def test_covariance_from_the_decoupled_factors_equals_spectral_and_magnus(seed):
     system = stiff_system(seed)

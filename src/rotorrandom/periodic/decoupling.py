@@ -61,6 +61,11 @@ from rotorrandom.threads import one_blas_thread
 
 __all__ = ["DecoupledFactors", "DecouplingError", "coupling_graph", "decoupled_factors"]
 
+#: Divisors ``|i q - lambda_i + lambda_j|`` below this [per rev] are exact resonances
+#: (repeated eigenvalues of identical uncoupled blades, or eigenvalues an integer
+#: apart): that harmonic of S is left at zero, which is exact when nothing drives it
+#: and is caught by the Floquet-equation residual when something does.
+_RESONANT = 1e-8
 #: Largest first-order size of the decoupling between two modes of different clusters.
 COUPLING_LIMIT = 0.05
 #: Fixed-point tolerance of the decoupling S (largest change relative to its size).
@@ -263,7 +268,8 @@ def _fixed_point(
     q = np.fft.fftfreq(M, 1.0 / M)
     off_k = off[:, kept]
     divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
-    inv = np.where(off_k[None], 1.0 / np.where(off_k[None], divisor, 1.0), 0.0)
+    live = off_k[None] & (np.abs(divisor) >= _RESONANT)
+    inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
     rows, cols = np.nonzero(~off_k)  # the diagonal blocks' entries (kept columns)
     blocks = [c for c in clusters if c.size > 1]
     f_k = np.ascontiguousarray(f_t[:, :, kept])
