@@ -15,7 +15,8 @@ its blade and its gust) at advance ratio 0.3 with reverse flow, as a user calls 
    error in the RMS joint moment against the exact route (target 1 %).
 
 ``--quick``: 10 and 20 elements, mu = 0.3 only. Each time is one call on a fresh
-model (the periodic solvers cache per system). :func:`_timing.thread_comparison` runs
+model with the caches shared between systems emptied (the periodic solvers cache per
+system, and the Floquet factors and Hill rates per state matrix). :func:`_timing.thread_comparison` runs
 the whole benchmark at the default BLAS threads and with one, alternated, each beside
 a busy process it starts, and prints the ratios of the labelled timings.
 
@@ -33,6 +34,7 @@ import numpy as np
 from _timing import current_run, record, thread_comparison
 from rotorrandom.blade import forward_flight_rms
 from rotorrandom.cases.bending import load_blade_case
+from rotorrandom.periodic import floquet, floquet_factor
 
 ADVANCE_RATIO = 0.3
 ELEMENTS = (10, 20, 40, 80)
@@ -47,7 +49,15 @@ def relative_errors(got, want) -> np.ndarray:
     return np.abs(np.asarray(got)[keep] - want[keep]) / want[keep]
 
 
+def forget_shared_factors() -> None:
+    """Empty the caches shared between systems with the same A (a timed call must
+    compute its Floquet factors and Hill rate afresh, as a new flight condition does)."""
+    floquet_factor._SHARED.clear()
+    floquet._HILL_SHARED.clear()
+
+
 def timed_call(blade, gust, m: int, mu: float, **kwargs):
+    forget_shared_factors()
     t0, c0 = time.perf_counter(), time.process_time()
     out = forward_flight_rms(blade.discretize(m), gust, mu, **kwargs)
     return time.perf_counter() - t0, time.process_time() - c0, out
