@@ -16,8 +16,9 @@ its blade and its gust) at advance ratio 0.3 with reverse flow, as a user calls 
 
 ``--quick``: 10 and 20 elements, mu = 0.3 only. Each time is one call on a fresh
 model with the caches shared between systems emptied (the periodic solvers cache per
-system, and the Floquet factors and Hill rates per state matrix). :func:`_timing.thread_comparison` runs
-the whole benchmark at the default BLAS threads and with one, alternated, each beside
+system, and the Floquet factors and Hill rates per state matrix).
+:func:`_timing.thread_comparison` runs the whole benchmark at the default BLAS
+threads and with one, alternated, each beside
 a busy process it starts, and prints the ratios of the labelled timings.
 
 Run: ``python -m benchmarks`` or ``.venv/bin/python benchmarks/bench_forward_flight.py``.
