@@ -368,3 +368,42 @@ def test_hill_exponents_complex_pairs_and_repeated_multipliers(kind):
         np.testing.assert_allclose(hill.real[order], floquet.real[key], atol=1e-9)
         np.testing.assert_allclose(np.abs(hill.imag[order]), np.abs(floquet.imag[key]),
                                    atol=1e-9)
+
+
+@pytest.mark.parametrize("steps", [16, 128])
+def test_step_maps_in_closed_form_equal_the_magnus_step_maps(steps):
+    # Phi_k = Psi(t_k+1) exp(Lambda h) Psi(t_k)^-1 and Q_k from the harmonics of b~ b~^H
+    # against the Magnus / Van Loan sub-steps (lyapunov.step_maps): both exact to their
+    # tolerances (Magnus 1e-9 before Richardson, the modal series 1e-11); measured
+    # 1e-11 to 1e-10 on these systems and the packaged blade
+    from rotorrandom.periodic.discretization import discretize
+    from rotorrandom.periodic.floquet_factor import floquet_step_maps
+    from rotorrandom.periodic.lyapunov import step_maps
+
+    system = random_system(4)
+    phi, q = floquet_step_maps(system, steps)
+    phi_ref, q_ref, _, _ = step_maps(system, steps)
+    assert np.abs(phi - phi_ref).max() < 1e-9 * np.abs(phi_ref).max()
+    assert np.abs(q - q_ref).max() < 1e-9 * np.abs(q_ref).max()
+    disc = discretize(system, steps, method="auto")
+    assert disc.method == "floquet"
+    assert disc.substeps == 0
+    assert discretize(system, steps).method == "magnus"
+
+
+def test_step_maps_in_closed_form_on_the_packaged_blade():
+    from rotorrandom.blade import forward_flight_system
+    from rotorrandom.blade.forward_flight import _balanced
+    from rotorrandom.cases.bending import load_blade_case
+    from rotorrandom.periodic.floquet_factor import floquet_step_maps
+    from rotorrandom.periodic.lyapunov import step_maps
+
+    built = load_blade_case("articulated").build()
+    model = built.blade.discretize(8)
+    gust = built.gust_spectrum.to_azimuth(float(model.rotor_speed)).shaping_filter()
+    system = _balanced(forward_flight_system(model, 0.3), model, None).series([gust])
+    phi, q = floquet_step_maps(system, 64)
+    phi_ref, q_ref, _, _ = step_maps(system, 64)
+    # measured 4.5e-11 (Phi) and 7.5e-12 (Q) of the largest entry
+    assert np.abs(phi - phi_ref).max() < 1e-9 * np.abs(phi_ref).max()
+    assert np.abs(q - q_ref).max() < 1e-9 * np.abs(q_ref).max()

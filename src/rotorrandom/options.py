@@ -29,6 +29,7 @@ __all__ = [
     "CaseKindName",
     "Correlation",
     "CovarianceMethod",
+    "DiscretizationMethod",
     "Estimator",
     "Factorization",
     "FlappingMethod",
@@ -66,6 +67,7 @@ TeeterMethod = Literal["harmonic", "constant", "averaged"]
 IdentificationMethod = Literal["harmonic", "constant", "report", "averaged"]
 """Models of the airload inference (Section 5.1)."""
 CovarianceMethod = Literal["magnus", "spectral", "floquet", "auto"]
+DiscretizationMethod = Literal["magnus", "floquet", "auto"]
 """Periodic Lyapunov routes: Magnus propagation in time, the harmonic-domain solve, the
 Floquet factorisation (diagonal Lyapunov equation in Floquet coordinates), or "auto"
 (Floquet where the factorisation applies, else the harmonic-domain solve)."""

@@ -80,6 +80,7 @@ __all__ = [
     "FloquetFactors",
     "branch_from_mean",
     "floquet_factors",
+    "floquet_step_maps",
     "modal_coefficients",
     "side_band_rows",
     "transfer_functions",
@@ -623,6 +624,80 @@ class FloquetCovariance(NamedTuple):
     samples: int
 
 
+def _noise_harmonics(modal: ModalCoefficients) -> tuple[np.ndarray, np.ndarray]:
+    """Harmonics q = -2L..2L of ``b~ b~^H``: ``H_q = sum_r b~_r b~_{r-q}^H``."""
+    L, b = modal.harmonics, modal.b
+    n = b.shape[1]
+    qs = np.arange(-2 * L, 2 * L + 1)
+    h = np.zeros((qs.size, n, n), dtype=complex)
+    for q in qs:
+        lo, hi = max(-L, -L + q), min(L, L + q)
+        r = np.arange(lo, hi + 1) + L
+        h[q + 2 * L] = np.einsum("rjm,rlm->jl", b[r], np.conj(b[r - q]))
+    return qs, h
+
+
+def _psi_series(factors: FloquetFactors, tol: float) -> tuple[np.ndarray, int]:
+    """Psi's own Fourier series (all M harmonics resolved by the factorisation's tail check)."""
+    M = factors.samples
+    spectrum = np.fft.fft(factors.psi, axis=0) / M
+    half, _ = _truncation([spectrum], M, tol)
+    ks = np.arange(-half, half + 1)
+    return spectrum[ks % M], half
+
+
+@one_blas_thread()
+def floquet_step_maps(system: Any, steps: int, tol: float = MODAL_TOL
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """Exact transitions and noise covariances of ``steps`` uniform steps, in closed form.
+
+    With ``x = Psi(t) z`` and ``z' = Lambda z + b~ w`` the step from ``t_k`` to
+    ``t_{k+1} = t_k + h`` is ``Phi_k = Psi(t_{k+1}) exp(Lambda h) Psi(t_k)^-1`` and
+    its noise covariance ``Q_k = Psi(t_{k+1}) Z_k Psi(t_{k+1})^H`` with
+
+        Z_k,jl = sum_p H_p,jl exp(i p t_k) (exp(i p h) - exp(s_jl h)) / (i p - s_jl),
+        s_jl = lambda_j + conj(lambda_l),
+
+    the integral of ``exp(Lambda (t_{k+1} - s)) b~ b~^H exp(Lambda^H (t_{k+1} - s))``
+    over the step for ``b~ b~^H = sum_p H_p exp(i p s)``: the Van Loan integral of the
+    Magnus step maps (:func:`~rotorrandom.periodic.propagation.step_maps`) without
+    sub-steps, its cost independent of the highest mode (tests: the two agree to
+    1e-9 on the packaged blade).
+
+    Parameters
+    ----------
+    system : PeriodicSystem
+        Driven by unit white noise, stable (``s_jl`` has a negative real part).
+    steps : int
+        Uniform steps per revolution.
+    tol : float
+        Dropped tail of the modal series.
+
+    Returns
+    -------
+    transition, noise_covariance : ndarray (steps, n, n)
+        Real; Q_k symmetric.
+    """
+    system = as_periodic_system(system)
+    modal = modal_coefficients(system, tol)
+    lam = modal.exponents
+    qs, h_p = _noise_harmonics(modal)
+    psi_k, _ = _psi_series(modal.factors, tol)
+    step = 2 * np.pi / steps
+    t = step * np.arange(steps + 1)
+    psi_t = _series(psi_k, t)
+    psi_inv = np.linalg.inv(psi_t[:-1])
+    growth = np.exp(lam * step)
+    transition = (psi_t[1:] * growth[None, None, :]) @ psi_inv
+    s_jl = lam[:, None] + np.conj(lam)[None, :]
+    ip = 1j * qs[:, None, None]
+    w = h_p * (np.exp(ip * step) - np.exp(s_jl * step)[None]) / (ip - s_jl[None])
+    z_k = _series(w, t[:-1])
+    q = psi_t[1:] @ z_k @ np.conj(np.swapaxes(psi_t[1:], 1, 2))
+    q = q.real
+    return transition.real, 0.5 * (q + np.swapaxes(q, 1, 2))
+
+
 def _series(coefficients: np.ndarray, t: np.ndarray) -> np.ndarray:
     """``sum_r c_r exp(i r t)`` for coefficients (2L+1, ...) at azimuths t (complex)."""
     L = coefficients.shape[0] // 2
@@ -657,22 +732,11 @@ def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> Flo
     system = as_periodic_system(system)
     t = np.asarray(azimuth, dtype=float).reshape(-1)
     modal = modal_coefficients(system, tol)
-    factors = modal.factors
-    L, lam, b, c = modal.harmonics, modal.exponents, modal.b, modal.c
-    n = system.n_states
-    qs = np.arange(-2 * L, 2 * L + 1)
-    h = np.zeros((qs.size, n, n), dtype=complex)
-    for q in qs:
-        lo, hi = max(-L, -L + q), min(L, L + q)
-        r = np.arange(lo, hi + 1) + L
-        h[q + 2 * L] = np.einsum("rjm,rlm->jl", b[r], np.conj(b[r - q]))
+    L, lam, c = modal.harmonics, modal.exponents, modal.c
+    qs, h = _noise_harmonics(modal)
     z = h / (1j * qs[:, None, None] - lam[None, :, None] - np.conj(lam)[None, None, :])
-    # Psi's own series (all M harmonics resolved by floquet_factors' tail check)
-    M = factors.samples
-    spectrum = np.fft.fft(factors.psi, axis=0) / M
-    half, _ = _truncation([spectrum], M, tol)
-    ks = np.arange(-half, half + 1)
-    psi_k = spectrum[ks % M]
+    psi_k, half = _psi_series(modal.factors, tol)
+    M = modal.factors.samples
 
     def at(times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         z_t = _series(z, times)

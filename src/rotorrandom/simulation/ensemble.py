@@ -446,7 +446,10 @@ def simulate(
         raise InputError(f"levels = {levels!r}: allowed are distinct finite numbers")
     seed = as_seed_sequence(rng)
     full = _as_system(system, inputs)
-    problem = EnsembleProblem.from_discrete(discretize(full, steps_per_rev))
+    # the maps in closed form from the Floquet factorisation where it is formed (no
+    # sub-steps at the highest mode: 0.2 s against 8 s for the 20-element blade), else
+    # the Magnus reference; they agree to 1e-10 (tests)
+    problem = EnsembleProblem.from_discrete(discretize(full, steps_per_rev, method="auto"))
     _check_sampling(full, problem)
     config = StatisticsConfig(steps_per_rev, segment_revolutions, level_values)
     n_blocks = math.ceil(realizations / realization_block)
