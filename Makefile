@@ -7,10 +7,16 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: run test validate lint bench clean browser
 
+# uv (a PyPI package) installs the same packages as pip in a fraction of the time (a fresh
+# .venv here: 14-21 s against pip's 3-4 min, at load 3-7); pip when uv cannot be had
+# or fails
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test]"
+	{ $(BIN)/python -m pip install --quiet uv && \
+	  $(BIN)/uv pip install --quiet --python $(BIN)/python -e ".[test]"; } || \
+	{ echo "uv failed: installing with pip"; \
+	  $(BIN)/python -m pip install --quiet --upgrade pip && \
+	  $(BIN)/python -m pip install --quiet -e ".[test]"; }
 	touch $(STAMP)
 
 run: $(STAMP)
