@@ -208,8 +208,15 @@ def ivp_stable(lock, mu, reverse_flow) -> bool:
     return bool(np.max(np.abs(np.linalg.eigvals(ivp_monodromy(eq)))) < 1)
 
 
-@pytest.mark.parametrize("reverse_flow", [False, True])
-@pytest.mark.parametrize("lock", [2.0, 4.0, 8.0, 12.0])
+# the solve_ivp reference (DOP853 to 1e-11) with reverse flow: 15-21 s a Lock number
+# under load; make test bisects it at one Lock number, make validate at all four
+
+
+@pytest.mark.parametrize(("lock", "reverse_flow"), [
+    *[(lock, False) for lock in (2.0, 4.0, 8.0, 12.0)],
+    (4.0, True),
+    *[pytest.param(lock, True, marks=pytest.mark.slow) for lock in (2.0, 8.0, 12.0)],
+])
 def test_strip_boundary_against_solve_ivp_bisection(lock, reverse_flow):
     boundary = stability_boundary(lock, theory="strip", reverse_flow=reverse_flow, tol=1e-4)
     assert boundary.equation == ("strip theory, reverse flow" if reverse_flow
