@@ -31,13 +31,15 @@ browser:
 	  $$SUDO apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium >/dev/null; }
 
-# `make test`: ruff and every test but the validation-grade checks marked slow (about
-# 4 minutes on two cores), in one process per core (pytest-xdist; whole files per
-# process, so a module's fixture runs once). `make validate`: those slow checks (long
-# Monte Carlo, the evolutionary spectrum, turbulence boxes, quadratures; tens of minutes).
+# `make test`: ruff and every test but the validation-grade checks marked slow, in one
+# process per core (pytest-xdist). loadgroup: the tests of a file with a module fixture
+# stay on one process (the fixture is built once), those of one command run too
+# (tests/commands.py), and every other test goes to whichever process is free
+# (tests/conftest.py). `make validate`: those slow checks (long Monte Carlo, the
+# evolutionary spectrum, turbulence boxes, quadratures; tens of minutes).
 test: $(STAMP) browser
 	$(BIN)/ruff check src tests benchmarks
-	$(BIN)/python -m pytest -m "not slow" -n auto --dist loadfile
+	$(BIN)/python -m pytest -m "not slow" -n auto --dist loadgroup
 
 validate: $(STAMP)
 	$(BIN)/python -m pytest -m slow --durations=20 --timeout=3600

@@ -9,7 +9,43 @@ everywhere). A property test that should search wider says so in its own
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import settings
 
 settings.register_profile("rotorrandom", derandomize=True, database=None)
 settings.load_profile("rotorrandom")
+
+
+# ------------------------------------------------------------- how make test shares work
+#: test files whose tests are long (dask clusters, subprocesses, command runs): started
+#: first, so that the last tests of `make test` are short ones and both workers finish
+#: together (measured with --durations; a test file missing here only starts later)
+LONG_FIRST = ("test_sweep.py", "test_sweep_reliability.py", "test_readme.py",
+              "test_sweep_models.py", "test_floquet_factor.py", "test_strip_theory.py",
+              "test_fatigue_command.py", "test_experiment_rig.py", "test_simulate.py")
+
+
+def _shares_a_fixture_beyond_the_test(item) -> bool:
+    info = getattr(item, "_fixtureinfo", None)
+    if info is None:
+        return False
+    return any(defs[-1].scope in ("class", "module", "package")
+               for defs in info.name2fixturedefs.values() if defs)
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Decide which tests pytest-xdist's ``--dist loadgroup`` (``make test``) keeps together.
+
+    A test with an ``xdist_group`` mark runs with the rest of its group (the command runs
+    of tests/commands.py). A test that uses a class-, module- or package-scoped fixture
+    runs on the worker that runs its file's other tests (``--dist loadfile``): the
+    fixture is then built once. Any other test goes to whichever worker is free, one by
+    one, so that a long file no longer keeps one worker busy while the other waits.
+    """
+    del config
+    for item in items:
+        if item.get_closest_marker("xdist_group") is None and _shares_a_fixture_beyond_the_test(
+                item):
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
+    items.sort(key=lambda item: item.nodeid.split("::")[0].rsplit("/", 1)[-1] not in LONG_FIRST)

@@ -3,8 +3,9 @@
 ``bending`` in forward flight, ``fatigue``, ``manoeuvre``, ``modes`` and
 ``approximations`` run through click's ``CliRunner`` with small settings (4
 elements, a 2 s manoeuvre); the commands that write spectra run twice, with
-``--psd-convention two-sided-rad`` and ``one-sided-hz``. Checked against
-independent facts, not stored numbers:
+``--psd-convention two-sided-rad`` and with the default, ``one-sided-hz``. These are
+the runs of tests/test_outputs.py (the same arguments), run once a session
+(tests/commands.py). Checked against independent facts, not stored numbers:
 
 - the variance of every spectrum is the same in both files: the one-sided
   spectrum integrated over Hz (trapezoid) against the two-sided one integrated
@@ -29,68 +30,37 @@ import cf_units
 import numpy as np
 import pytest
 import xarray as xr
-from click.testing import CliRunner
 
-from rotorrandom.cases.base import resolve_case
-from rotorrandom.cli import main
+from commands import RUNS as COMMANDS
+from commands import Lazy, group, grouped, inputs, run_command, shared_root
 
-# a 2 s manoeuvre of the articulated blade (appended to the packaged case's text)
-TINY_SCHEDULE = """
-[schedule]
-time = [0.0, 2.0]
-rotor_speed = [23.1, 18.0]
-airspeed = [10.0, 10.0]
-realizations = 4
-locally_stationary_points = 3
-blade_modes = 0
-"""
-
-# name -> (arguments after the sub-command, NetCDF file written, writes spectra)
+# name -> (the run of tests/test_outputs.py, NetCDF file written, writes spectra)
 RUNS: dict[str, tuple[list[str], str, bool]] = {
-    "bending-flight": (["bending", "--elements", "4", "--advance-ratio", "0.3"],
-                       "forward_flight.nc", True),
-    "fatigue": (["fatigue", "--elements", "4", "--advance-ratio", "0.2", "--realizations",
-                 "0"], "fatigue.nc", True),
-    "manoeuvre": (["manoeuvre", "{tmp}/manoeuvre.toml"], "manoeuvre.nc", True),
-    "modes": (["modes", "--elements", "4", "--speeds", "3"], "modes.nc", False),
-    "approximations": (["approximations", "--elements", "4", "--max-modes", "2"],
-                       "approximations.nc", False),
+    "bending-flight": (COMMANDS["bending-flight"], "forward_flight.nc", True),
+    "fatigue": (COMMANDS["fatigue"], "fatigue.nc", True),
+    "manoeuvre": (COMMANDS["manoeuvre"], "manoeuvre.nc", True),
+    "modes": (COMMANDS["modes"], "modes.nc", False),
+    "approximations": (COMMANDS["approximations"], "approximations.nc", False),
 }
 CONVENTIONS = ("two-sided-rad", "one-sided-hz")
 HEADER = re.compile(r"^(?P<name>.+) \[(?P<unit>[^\]]+)\]$")
 
 
-def _not_rendered(figure, path):
-    """``save_figure`` of the two-sided runs: the figure is built, not rendered to PNG.
-
-    The default convention's PNGs are rendered by tests/test_outputs.py (every
-    command once); rendering them twice would double this file's time.
-    """
-    return Path(path)
-
-
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory) -> dict[tuple[str, str], tuple[Path, str]]:
-    """(name, convention) -> (output folder, console output); spectra in both conventions."""
-    import rotorrandom.results
+    """(name, convention) -> (output folder, console output), run when first asked for.
 
-    tmp = tmp_path_factory.mktemp("blade_outputs")
-    (tmp / "manoeuvre.toml").write_text(resolve_case("articulated").read_text() + TINY_SCHEDULE)
-    runner = CliRunner()
-    done = {}
-    for name, (template, _, spectral) in RUNS.items():
-        for convention in CONVENTIONS if spectral else (None,):
-            out = tmp / f"{name}-{convention}"
-            args = [a.format(tmp=tmp) for a in template] + ["--out", str(out)]
-            if convention is not None:
-                args += ["--psd-convention", convention]
-            with pytest.MonkeyPatch.context() as patch:
-                if convention == "two-sided-rad":
-                    patch.setattr(rotorrandom.results, "save_figure", _not_rendered)
-                result = runner.invoke(main, args, catch_exceptions=False)
-            assert result.exit_code == 0, f"{name} {convention}: {result.output}"
-            done[(name, convention)] = (out, result.output)
-    return done
+    One-sided per Hz is the default convention: those runs pass no ``--psd-convention``.
+    """
+    root = shared_root(tmp_path_factory)
+
+    def make(key):
+        name, convention = key
+        flag = ["--psd-convention", convention] if convention == "two-sided-rad" else []
+        run = run_command(root, RUNS[name][0] + flag, inputs())
+        return run.out, run.output
+
+    return Lazy(make)
 
 
 def _open(runs, name, convention=None) -> xr.Dataset:
@@ -118,9 +88,12 @@ def _variance(da: xr.DataArray) -> np.ndarray:
 
 
 SPECTRAL = [n for n, (_, _, spectral) in RUNS.items() if spectral]
+#: every (name, convention) run, each with its run's xdist_group
+KEYS = [pytest.param((n, c), marks=pytest.mark.xdist_group(group(n)), id=f"{n}-{c}")
+        for n in RUNS for c in (CONVENTIONS if RUNS[n][2] else (None,))]
 
 
-@pytest.mark.parametrize("name", SPECTRAL)
+@pytest.mark.parametrize("name", grouped(SPECTRAL))
 def test_one_sided_file_has_the_variance_of_the_two_sided_file(runs, name):
     two, one = _open(runs, name, "two-sided-rad"), _open(runs, name, "one-sided-hz")
     assert two.attrs["psd_convention"] == "two-sided-rad"
@@ -139,9 +112,7 @@ def test_one_sided_file_has_the_variance_of_the_two_sided_file(runs, name):
                                    err_msg=f"{name}: {var}")
 
 
-@pytest.mark.parametrize("key", [(n, c) for n in RUNS for c in
-                                 (CONVENTIONS if RUNS[n][2] else (None,))],
-                         ids=lambda k: f"{k[0]}-{k[1]}")
+@pytest.mark.parametrize("key", KEYS)
 def test_units_on_every_variable_and_coordinate(runs, key):
     ds = _open(runs, *key)
     for var_name, var in ds.variables.items():
@@ -160,9 +131,7 @@ def _csv(path: Path) -> tuple[list[str], list[list[str]]]:
     return rows[0], rows[1:]
 
 
-@pytest.mark.parametrize("key", [(n, c) for n in RUNS for c in
-                                 (CONVENTIONS if RUNS[n][2] else (None,))],
-                         ids=lambda k: f"{k[0]}-{k[1]}")
+@pytest.mark.parametrize("key", KEYS)
 def test_csv_headers_carry_units_and_rates_agree(runs, key):
     out, _ = runs[key]
     tables = sorted(out.glob("*.csv"))
@@ -188,11 +157,13 @@ def test_csv_headers_carry_units_and_rates_agree(runs, key):
         assert checked >= 1, f"{key}: no rate given per s and per rev"
 
 
+@pytest.mark.xdist_group(group("modes"))
 def test_modes_prints_lengths_with_units(runs):
     _, output = runs[("modes", None)]
     assert "R = 8.53 m, hub radius 0.305 m" in output
 
 
+@pytest.mark.xdist_group(group("approximations"))
 def test_approximations_table_has_numbers_not_pairs(runs):
     out, output = runs[("approximations", None)]
     header, rows = _csv(out / "approximations.csv")
@@ -208,6 +179,7 @@ def test_approximations_table_has_numbers_not_pairs(runs):
     assert float(rows[0][2]) == float(first["max_deflection_error"])
 
 
+@pytest.mark.xdist_group(group("bending-flight"))
 def test_psd_figures_in_both_conventions_keep_the_log_axis_on_the_data(runs):
     """The hinge joint (zero moment) asked for does not stretch the axis to 1e-300."""
     from rotorrandom.plotting.forward_flight import psd_at_joints
@@ -224,6 +196,7 @@ def test_psd_figures_in_both_conventions_keep_the_log_axis_on_the_data(runs):
         assert ("[Hz]" in xlabel) == (convention == "one-sided-hz")
 
 
+@pytest.mark.xdist_group(group("fatigue"))
 def test_fatigue_shares_do_not_depend_on_the_convention(runs):
     """Share of variance per Hz = share per rad/rev x 2 pi / Omega, on the same frequencies.
 

@@ -1,7 +1,9 @@
 """Outputs of spectrum, figure2, rig and analyze in both PSD conventions (issue 16, items 1, 2, 6).
 
 Each command runs twice through click's ``CliRunner`` (small settings), with
-``--psd-convention two-sided-rad`` and ``one-sided-hz``. Checked on what they wrote:
+``--psd-convention two-sided-rad`` and with its default, ``one-sided-hz`` (the runs of
+tests/test_outputs.py, which checks that default: each run once a session,
+tests/commands.py). Checked on what they wrote:
 
 - every spectrum of the one-sided NetCDF integrates over its cyclic frequency (Hz,
   or cycles/rev for the nondimensional Figure 2) to the variance of the two-sided
@@ -33,36 +35,35 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
+from commands import RUNS as COMMANDS
+from commands import Lazy, group, grouped, run_command, shared_root
 from rotorrandom.cli import main
 
 CONVENTIONS = ("two-sided-rad", "one-sided-hz")
 
-# name -> arguments after the sub-command ("{out}", "{tmp}" filled in); rig before analyze
-RUNS: dict[str, list[str]] = {
-    "spectrum": ["spectrum", "--out", "{out}"],
-    "spectrum-rotating": ["spectrum", "--rotating", "--out", "{out}", "--max-frequency", "2"],
-    "figure2": ["figure2", "--out", "{out}", "--no-simulation", "--sweep-points", "2"],
-    "rig": ["rig", "--out", "{out}", "--revolutions", "32", "--no-figure"],
-    "analyze": ["analyze", "{rig}/records.nc", "--out", "{out}", "--bootstrap", "0",
-                "--resolution", "0.25"],
-}
+# the runs of tests/test_outputs.py (tests/commands.py) of these commands; rig before analyze
+RUNS: dict[str, list[str]] = {n: COMMANDS[n] for n in ("spectrum", "spectrum-rotating",
+                                                       "figure2", "rig", "analyze")}
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory) -> dict[tuple[str, str], tuple[Path, str]]:
-    """(command, convention) -> (output folder, printed output)."""
-    tmp = tmp_path_factory.mktemp("flapping_outputs")
-    runner = CliRunner()
-    done = {}
-    for convention in CONVENTIONS:
-        for name, template in RUNS.items():
-            out = tmp / convention / name
-            args = [a.format(out=out, rig=tmp / convention / "rig") for a in template]
-            result = runner.invoke(main, [*args, "--psd-convention", convention],
-                                   catch_exceptions=False)
-            assert result.exit_code == 0, f"{name} {convention}: {result.output}"
-            done[name, convention] = (out, result.output)
-    return done
+    """(command, convention) -> (output folder, printed output), run when first asked for.
+
+    One-sided per Hz is the default convention: those runs pass no ``--psd-convention``.
+    """
+    root = shared_root(tmp_path_factory)
+
+    def make(key):
+        name, convention = key
+        flag = ["--psd-convention", convention] if convention != "one-sided-hz" else []
+        # analyze reads the default run's record in either convention (the record holds
+        # time series, the same in both; test_outputs.py does the same)
+        rig = {"rig": run_command(root, RUNS["rig"]).out} if name == "analyze" else {}
+        run = run_command(root, RUNS[name] + flag, **rig)
+        return run.out, run.output
+
+    return Lazy(make)
 
 
 def _parses(unit: str) -> bool:
@@ -87,7 +88,7 @@ def _frequency_dim(ds: xr.Dataset, var: str) -> str:
     return dim
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_one_sided_files_hold_the_two_sided_variance(runs, name):
     from rotorrandom.spectra.conventions import quantity_unit
 
@@ -123,7 +124,7 @@ def test_one_sided_files_hold_the_two_sided_variance(runs, name):
 
 
 @pytest.mark.parametrize("convention", CONVENTIONS)
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_every_variable_and_coordinate_has_a_udunits_unit(runs, name, convention):
     out, _ = runs[name, convention]
     files = sorted(out.glob("*.nc"))
@@ -143,7 +144,7 @@ _HEADER = re.compile(r"^.+ \[[^\[\]]+\]$")
 
 
 @pytest.mark.parametrize("convention", CONVENTIONS)
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_every_csv_column_carries_a_unit(runs, name, convention):
     out, printed = runs[name, convention]
     tables = sorted(p for p in out.glob("*.csv") if p.name != "records.csv")
@@ -162,6 +163,7 @@ def _table(path: Path) -> list[dict[str, str]]:
         return list(csv.DictReader(handle))
 
 
+@pytest.mark.xdist_group(group("spectrum"))
 def test_spectrum_rates_per_second_and_per_rev_are_rices_of_the_closed_form_moments(runs):
     # default gust = the [gust] table's first-order gust, sigma 1 m/s, b = 0.5 per rev, at
     # Omega = 30 rad/s; in azimuth S(nu) = I b^2/(b^2 + nu^2) with I = sigma^2/(pi b). Up
@@ -184,6 +186,7 @@ def test_spectrum_rates_per_second_and_per_rev_are_rices_of_the_closed_form_mome
         assert float(row["zero up-crossings [1/s]"]) == pytest.approx(omega * per_rad, rel=1e-6)
 
 
+@pytest.mark.xdist_group(group("spectrum-rotating"))
 def test_rotating_station_table_holds_its_file_in_each_convention(runs):
     # the one-sided per-Hz PSD at nP is G = 4 pi S_rev / Omega of the two-sided per rev one
     omega = 30.0
@@ -222,6 +225,7 @@ def test_the_spectrum_command_gust_is_the_gust_tables_default(runs):
     assert f"default: {default.scale_length}" in " ".join(help_text.split())
 
 
+@pytest.mark.xdist_group(group("figure2"))
 def test_advance_ratio_sweep_figure_keeps_its_boundary_labels_inside_a_log_axis(runs):
     from rotorrandom.plotting.flapping import advance_ratio_sweep
     from rotorrandom.results import load_dataset

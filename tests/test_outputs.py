@@ -1,7 +1,10 @@
 """Every file a command writes: provenance, CF units, permissions, CSV, summary page.
 
 Each command runs once (small settings) through click's ``CliRunner`` under
-umask 022 (issue 10, item 6; issue 16):
+umask 022 (issue 10, item 6; issue 16), when a test first asks for it, and only once
+in a session (tests/commands.py: tests/test_flapping_outputs.py and
+tests/test_blade_outputs.py read the same runs); each command's tests carry its
+``xdist_group``, so that ``make test`` spreads the commands over its workers:
 
 - every ``.nc`` it wrote is opened with xarray and checked for ``Conventions``,
   the provenance attributes, a ``units`` attribute that UDUNITS-2 (``cf_units``)
@@ -22,7 +25,6 @@ Written against the command-line interface only (names and options).
 from __future__ import annotations
 
 import csv
-import os
 import re
 import shlex
 import stat
@@ -32,73 +34,10 @@ import cf_units
 import numpy as np
 import pytest
 import xarray as xr
-from click.testing import CliRunner
 
+from commands import RUNS, Lazy, grouped, inputs, run_command, shared_root
 from rotorrandom import __version__
-from rotorrandom.cases.base import resolve_case
-from rotorrandom.cli import main
 
-TINY_SWEEP = """\
-[sweep]
-model = "flapping"
-description = "tiny sweep of the output test"
-
-[grid]
-lock_number = [4.0]
-advance_ratio = [0.0, 0.2]
-bandwidth = [0.5]
-method = ["harmonic"]
-
-[fixed]
-omega_max = 2.0
-omega_points = 9
-"""
-
-# a hover bending sweep of two points (the sweep models of every study, issue 16)
-TINY_BENDING_SWEEP = """\
-[sweep]
-model = "bending"
-
-[grid]
-gust_sigma = [1.0, 2.0]
-
-[fixed]
-elements = 3
-"""
-
-# a 2 s manoeuvre of the articulated blade (appended to the packaged case's text)
-TINY_SCHEDULE = """
-[schedule]
-time = [0.0, 2.0]
-rotor_speed = [23.1, 18.0]
-airspeed = [10.0, 10.0]
-realizations = 8
-locally_stationary_points = 3
-blade_modes = 3
-"""
-
-# name -> argument list after the sub-command; "{out}" and "{tmp}" are filled in
-RUNS: dict[str, list[str]] = {
-    "spectrum": ["spectrum", "--out", "{out}"],
-    "spectrum-rotating": ["spectrum", "--rotating", "--model", "von-karman", "--out", "{out}",
-                          "--max-frequency", "3"],
-    "figure2": ["figure2", "--out", "{out}", "--no-simulation", "--sweep-points", "3"],
-    "modes": ["modes", "--out", "{out}", "--elements", "4", "--speeds", "3"],
-    "bending": ["bending", "--out", "{out}", "--elements", "4"],
-    "bending-flight": ["bending", "--out", "{out}", "--elements", "4", "--advance-ratio", "0.3"],
-    "approximations": ["approximations", "--out", "{out}", "--elements", "4", "--max-modes", "2"],
-    "rig": ["rig", "--out", "{out}", "--revolutions", "32", "--no-figure"],
-    "analyze": ["analyze", "{tmp}/rig/records.nc", "--out", "{out}", "--bootstrap", "0",
-                "--resolution", "0.25"],
-    "fatigue": ["fatigue", "--out", "{out}", "--elements", "4", "--advance-ratio", "0.2",
-                "--realizations", "2"],
-    "sweep": ["sweep", "{tmp}/sweep.toml", "--out", "{out}", "--workers", "0", "--no-progress"],
-    "sweep-bending": ["sweep", "{tmp}/sweep_bending.toml", "--out", "{out}", "--workers", "0",
-                      "--no-progress"],
-    "manoeuvre": ["manoeuvre", "{tmp}/manoeuvre.toml", "--out", "{out}"],
-    "simulate": ["simulate", "--out", "{out}", "--elements", "4", "--revolutions", "20"],
-    "trim": ["trim", "--out", "{out}", "--elements", "4"],
-}
 # commands whose inputs are a case file (packaged by default, or given)
 # (analyze reads a case only with --case: the rig's record carries the rotor's values)
 WITH_CASE = {"modes", "bending", "bending-flight", "approximations", "rig", "sweep", "manoeuvre",
@@ -111,30 +50,20 @@ ONE_SIDED = ["spectrum", "spectrum-rotating", "figure2", "bending", "bending-fli
 
 @pytest.fixture(scope="module")
 def outputs(tmp_path_factory) -> dict[str, tuple[list[str], Path]]:
-    """Run every command once under umask 022; name -> (arguments, output folder)."""
-    tmp = tmp_path_factory.mktemp("outputs")
-    (tmp / "sweep.toml").write_text(TINY_SWEEP)
-    (tmp / "sweep_bending.toml").write_text(TINY_BENDING_SWEEP)
-    articulated = resolve_case("articulated").read_text()
-    (tmp / "manoeuvre.toml").write_text(articulated + TINY_SCHEDULE)
-    runner = CliRunner()
-    old = os.umask(0o022)
-    try:
-        done = {}
-        for name, template in RUNS.items():  # rig before analyze
-            args = [a.format(out=tmp / name, tmp=tmp) for a in template]
-            result = runner.invoke(main, args, catch_exceptions=False)
-            assert result.exit_code == 0, f"{name}: {result.output}"
-            done[name] = (args, tmp / name)
-        for name in ONE_SIDED:
-            args = [a.format(out=tmp / f"{name}-two-sided", tmp=tmp) for a in RUNS[name]]
-            args += ["--psd-convention", "two-sided-rad"]
-            result = runner.invoke(main, args, catch_exceptions=False)
-            assert result.exit_code == 0, f"{name} two-sided: {result.output}"
-            done[f"{name}-two-sided"] = (args, tmp / f"{name}-two-sided")
-    finally:
-        os.umask(old)
-    return done
+    """name (or name-two-sided) -> (arguments, output folder), each run when first asked for.
+
+    The two-sided runs are the same with ``--psd-convention two-sided-rad``.
+    """
+    root = shared_root(tmp_path_factory)
+
+    def make(name):
+        base = name.removesuffix("-two-sided")
+        template = RUNS[base] + (["--psd-convention", "two-sided-rad"] if base != name else [])
+        rig = {"rig": run_command(root, RUNS["rig"]).out} if base == "analyze" else {}
+        run = run_command(root, template, inputs(), **rig)
+        return run.args, run.out
+
+    return Lazy(make)
 
 
 def _datasets(outputs, name):
@@ -154,7 +83,7 @@ def _parses(unit: str) -> bool:
     return True
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_provenance_attributes(outputs, name):
     for args, path, ds in _datasets(outputs, name):
         attrs = ds.attrs
@@ -173,7 +102,7 @@ def test_provenance_attributes(outputs, name):
             assert attrs["command"] in attrs["case"]
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_units_on_every_coordinate_and_variable(outputs, name):
     for _, path, ds in _datasets(outputs, name):
         for var_name, var in ds.variables.items():
@@ -188,7 +117,7 @@ def test_units_on_every_coordinate_and_variable(outputs, name):
             assert _parses(str(unit)), f"{path.name}: {var_name} units {unit!r} (UDUNITS-2)"
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_files_respect_the_umask(outputs, name):
     files = [p for p in outputs[name][1].rglob("*") if p.is_file()]
     assert files
@@ -238,7 +167,7 @@ def _two_sided(ds: xr.Dataset) -> list[str]:
     return [str(n) for n in ds.data_vars if ds[n].attrs.get("sides") == "two"]
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_every_command_writing_spectra_offers_both_conventions(outputs, name):
     """Every command that writes spectra takes --psd-convention, and writes them one-sided
     per Hz by default (the field's convention, issue 25); the sweep's point files keep
@@ -259,7 +188,7 @@ def _variance(da: xr.DataArray, dim: str) -> np.ndarray:
     return 2.0 * np.trapezoid(values, x, axis=0)  # an even spectrum given on omega >= 0
 
 
-@pytest.mark.parametrize("name", ONE_SIDED)
+@pytest.mark.parametrize("name", grouped(ONE_SIDED))
 def test_one_sided_output_keeps_the_variance_and_the_quantity_unit(outputs, name):
     from rotorrandom.spectra.conventions import quantity_unit
 
@@ -296,7 +225,7 @@ def test_one_sided_output_keeps_the_variance_and_the_quantity_unit(outputs, name
 _HEADER = re.compile(r"^.+ \[[^\[\]]+\]$")
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_every_csv_column_carries_a_unit(outputs, name):
     for path in sorted(outputs[name][1].rglob("*.csv")):
         with path.open(newline="", encoding="utf-8") as handle:
@@ -311,7 +240,7 @@ def test_every_csv_column_carries_a_unit(outputs, name):
 
 
 # ------------------------------------------------------------- summary page (issue 16)
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_summary_page_is_static_and_links_only_its_files(outputs, name):
     out = outputs[name][1]
     page = out / "summary.html"
@@ -332,7 +261,7 @@ def test_summary_page_is_static_and_links_only_its_files(outputs, name):
                 assert f"<td>{var}</td>" in text, f"{path.name}: {var} not on the page"
 
 
-@pytest.mark.parametrize("name", list(RUNS))
+@pytest.mark.parametrize("name", grouped(RUNS))
 def test_summary_page_renders_in_chromium_with_every_image(outputs, name, tmp_path):
     from browser import render, screenshot
 

@@ -254,6 +254,10 @@ def test_existing_scheduler_two_workers_retries_a_dead_worker(plugin, tmp_path):
     xr.testing.assert_identical(run.combined.drop_attrs(), serial.drop_attrs())
 
 
+# a few seconds when it passes; once under load (2-core machine, load 5) its re-run of
+# the dying point hung in run_sweep's second future.result(), which has no timeout
+# (src/rotorrandom/sweep/runner.py), until the suite's 600 s timeout: 120 s fails it sooner
+@pytest.mark.timeout(120)
 def test_a_worker_that_keeps_dying_is_recorded_and_the_sweep_goes_on(plugin, tmp_path):
     sweep = SweepDefinition.from_dict(
         {"sweep": {"model": "quadratic", "imports": ["sweep_test_models"]},
