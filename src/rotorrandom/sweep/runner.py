@@ -241,6 +241,9 @@ def dask_client(
 
 #: Seconds to wait for the result of a future that ``as_completed`` has yielded.
 _DONE_TIMEOUT = 120.0
+#: Longest wait [s] for a point re-run alone after its worker died (the packaged sweeps'
+#: points take seconds to a minute).
+_ALONE_TIMEOUT = 1800.0
 
 
 def _local_cluster(workers: int, dashboard: bool) -> SpecCluster:
@@ -425,7 +428,10 @@ def _run_on_dask(client, sweep, todo, retries, record) -> None:
     for point in died:
         future = submit(point, f"sweep-point-{point.key}-alone")
         try:
-            result = future.result()
+            # bounded too: a future of a dead worker's task has been seen never to
+            # resolve (a test hung here for its whole 600 s limit); a point alone on the
+            # cluster that runs this long is recorded as failed rather than waited on
+            result = future.result(timeout=_ALONE_TIMEOUT)
         except Exception as exc:
             result = error_dataset(f"worker died: {type(exc).__name__}: {exc}")
         record(point.key, result)
