@@ -452,14 +452,22 @@ def upcrossing_rate_with_mean(
     m = np.asarray(mean_rate, dtype=float) + r * s2 * z
     s = s2 * np.sqrt(1.0 - r**2)
     density = np.exp(-0.5 * z**2) / (math.sqrt(2 * np.pi) * s1)
+    return density * _mean_positive_part(m, s)
+
+
+def _mean_positive_part(m: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """``E[max(V, 0)]`` for ``V ~ N(m, s^2)``: ``s phi(m/s) + m Phi(m/s)``, ``max(m, 0)``
+    where s = 0 (the slope integral of Rice's formula, Lutes & Sarkani 2004, eq. 7.13)."""
+    if np.all(s > 0):
+        q = m / s
+        return s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q)
     with np.errstate(divide="ignore", invalid="ignore"):
         q = np.where(s > 0, m / np.where(s > 0, s, 1.0), 0.0)
-        expected = np.where(
+        return np.where(
             s > 0,
             s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q),
             np.maximum(m, 0.0),
         )
-    return density * expected
 
 
 def _fine_statistics(statistics: xr.Dataset, steps: int) -> tuple[np.ndarray, ...]:
@@ -619,18 +627,7 @@ class _RiceAtAzimuths:
         m = self.mean_rate[at] + self.slope[at] * z
         s = np.broadcast_to(self.spread[at], np.shape(m))
         density = np.exp(-0.5 * z**2) / self.scale[at]
-        if np.all(s > 0):
-            q = m / s
-            expected = s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q)
-            return density * expected
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.where(s > 0, m / np.where(s > 0, s, 1.0), 0.0)
-            expected = np.where(
-                s > 0,
-                s * np.exp(-0.5 * q**2) / math.sqrt(2 * np.pi) + m * scipy.special.ndtr(q),
-                np.maximum(m, 0.0),
-            )
-        return density * expected
+        return density * _mean_positive_part(m, s)
 
 
 def _rychlik_bound(nodes: np.ndarray, mu_cells: np.ndarray, curve: SNCurve,
