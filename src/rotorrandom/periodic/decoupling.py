@@ -8,10 +8,12 @@ monodromy steps at the highest mode (h |A| < pi for the Magnus series), so its c
 grows with it. This module never steps at a mode that is far from the rest.
 
 In the eigen-coordinates of A_0 (``A_0 = V Lambda V^-1``, ``F(t) = V^-1 E(t) V``) the
-modes are grouped into clusters: modes whose frequencies ``Im lambda`` lie within
-``K + gap`` of each other (a gap of at least 8 times the periodic part's norm) share
-a cluster. A periodic near-identity change of coordinates ``zeta = (I + S(t)) eta``
-with S zero on the clusters' diagonal blocks makes the system block diagonal:
+modes are grouped into clusters: two modes whose first-order coupling
+``max_q |F_q,ij| / |i q - lambda_i + lambda_j|`` exceeds :data:`COUPLING_LIMIT`
+(0.05) share a cluster (:func:`coupling_graph`; on the blade at mu = 0.3 the five to
+seven lowest modes, every other mode alone). A periodic near-identity change of
+coordinates ``zeta = (I + S(t)) eta`` with S zero on the clusters' diagonal blocks
+makes the system block diagonal:
 
     eta' = D(t) eta,    D = Lambda + [F (I + S)]_bd,
 
@@ -21,16 +23,18 @@ where S solves the periodic Riccati-type equation (the off-block part of
     S' = Lambda S - S Lambda + [F (I + S)]_ob - S [F (I + S)]_bd ,
 
 harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
-different clusters, iterated to a fixed point on M azimuths (FFT). Every divisor is
-at least the gap, so the iteration contracts by about ``2 |F| / gap`` per pass
-(the block decoupling of periodic systems; Bittanti & Colaneri 2009, *Periodic
-Systems*, ch. 1.2 for the Floquet-Lyapunov transformation; the same construction as
-the Lyapunov-Perron / averaging transformation of a fast oscillator, e.g.
-Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear Dynamical
-Systems*, ch. 2, here solved exactly rather than to one order).
+different clusters, iterated to a fixed point on M azimuths (FFT). The divisors
+between clusters are large against the coupling, so the iteration contracts (about
+0.25 a pass on the blade); where it diverges or stalls (a resonance beyond the
+first-order test) the pair that grows is joined and it starts again, at most
+:data:`_MAX_MERGES` times (the block decoupling of periodic systems; Bittanti &
+Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
+the same construction as the Lyapunov-Perron / averaging transformation of a fast
+oscillator, e.g. Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear
+Dynamical Systems*, ch. 2, here solved exactly rather than to one order).
 
-Each cluster's block is then a small system whose frequencies lie within
-``(K + gap) x (cluster size)`` of its centre ``i w_c`` (an integer): after the shift
+Each cluster's block is then a small system whose frequencies lie near its centre
+``i w_c`` (an integer, the mean of its modes' frequencies): after the shift
 ``eta_c = exp(i w_c t) y_c`` it is integrated by the fourth-order Magnus step at a
 step set by its own norm, not by the highest mode (a single-mode cluster is solved
 in closed form: its exponent is the mean of ``D_ii`` and its periodic factor
@@ -40,9 +44,9 @@ in closed form: its exponent is the mean of ``D_ii`` and its periodic factor
 
 with ``Y_c`` the periodic modes of cluster c. It is accepted when the residual of the
 Floquet equation ``Psi' = A Psi - Psi Lambda`` (spectral derivative on the grid) is
-below :data:`RESIDUAL_TOL` relative to ``|A| |Psi|``; otherwise
-:class:`~rotorrandom.periodic.floquet_factor.FloquetFactorisationError` is raised and the
-caller keeps the Magnus monodromy.
+below :data:`RESIDUAL_TOL` relative to each mode's own scale ``|A psi_j| + |lambda_j
+psi_j|``; otherwise :class:`DecouplingError` is raised and
+:func:`~rotorrandom.periodic.floquet_factor.floquet_factors` keeps the Magnus monodromy.
 """
 
 from __future__ import annotations
@@ -59,7 +63,10 @@ from rotorrandom.periodic.expm import expm_batched
 from rotorrandom.periodic.propagation import reduce_products
 from rotorrandom.threads import one_blas_thread
 
-__all__ = ["DecoupledFactors", "DecouplingError", "coupling_graph", "decoupled_factors"]
+__all__ = [
+    "DecoupledFactors", "DecouplingError", "centred_periodic_modes", "coupling_graph",
+    "decoupled_factors",
+]
 
 #: Divisors ``|i q - lambda_i + lambda_j|`` below this [per rev] are exact resonances
 #: (repeated eigenvalues of identical uncoupled blades, or eigenvalues an integer
@@ -362,7 +369,6 @@ def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndar
     M, m, _ = d_coeffs.shape
     shifted = d_coeffs.copy()
     shifted[0] -= 1j * centre * np.eye(m)
-    q = np.fft.fftfreq(M, 1.0 / M)
     norm = float(np.abs(shifted).sum(axis=0).sum(axis=1).max())
     per = max(2, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
     coarse = _block_maps(shifted, per)
@@ -390,19 +396,50 @@ def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndar
     mean = np.diag(d_coeffs[0]) - 1j * centre
     nearest = mean[np.argmax(np.abs(vec), axis=0)]
     exponents = exponents + 1j * np.round(nearest.imag - exponents.imag)
-    t = 2 * np.pi * np.arange(M) / M
-    for _ in range(8):  # centre each mode's series on harmonic 0
-        y = running[:M] @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-        energy = (np.abs(_series(y)) ** 2).sum(axis=1)
-        shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
-        if not np.any(shift):
-            break
-        exponents = exponents + 1j * shift
+    exponents, y, _ = centred_periodic_modes(running[:M], vec, exponents)
     return exponents + 1j * centre, y, M * per
 
 
+def centred_periodic_modes(
+    running: np.ndarray, vec: np.ndarray, exponents: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Periodic modes ``Phi(t_k) v_j exp(-lambda_j t_k)``, each exponent's branch moved
+    until its mode's FFT is centred on harmonic 0 (one pass normally suffices).
+
+    Parameters
+    ----------
+    running : ndarray (M, n, n)
+        ``Phi(t_k, 0)`` at ``t_k = 2 pi k / M``.
+    vec : ndarray (n, n)
+        Monodromy eigenvectors, one per column.
+    exponents : ndarray (n,), complex
+        Their exponents on a starting branch.
+
+    Returns
+    -------
+    exponents : ndarray (n,), complex
+        On the centred branches.
+    modes : ndarray (M, n, n), complex
+        The periodic modes on the grid.
+    energy : ndarray (M, n)
+        Each mode's FFT energy per harmonic (FFT order).
+    """
+    M = running.shape[0]
+    t = 2 * np.pi * np.arange(M) / M
+    q = np.fft.fftfreq(M, 1.0 / M)
+    for _ in range(8):
+        modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
+        energy = (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+        shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
+        if not np.any(shift):
+            return exponents, modes, energy
+        exponents = exponents + 1j * shift
+    modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
+    return exponents, modes, (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+
+
 @one_blas_thread()
-def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> DecoupledFactors:
+def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     """Floquet exponents and periodic modes of ``x' = A(t) x`` by slow-fast decoupling.
 
     Parameters
@@ -412,9 +449,6 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
     samples : int
         Azimuths M of the grid (a power of two, at least 4 (2K + 1)); doubled while
         the series of S or of the blocks are not resolved.
-    gap : float, optional
-        Smallest frequency distance between clusters beyond K; default
-        ``max(8 |F|, 2)``.
 
     Returns
     -------
@@ -442,7 +476,7 @@ def decoupled_factors(a: np.ndarray, samples: int, gap: float | None = None) -> 
     v_inv = np.linalg.inv(v)
     f_coeffs = v_inv @ a @ v
     f_coeffs[K] = 0.0
-    joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT if gap is None else gap)
+    joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT)
     partner = _conjugates(lam, v)
     M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
     for _ in range(_MAX_MERGES + 1):

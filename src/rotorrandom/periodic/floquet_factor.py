@@ -67,7 +67,11 @@ import scipy.fft
 
 from rotorrandom.errors import ConvergenceError
 from rotorrandom.periodic.cache import memo
-from rotorrandom.periodic.decoupling import DecouplingError, decoupled_factors
+from rotorrandom.periodic.decoupling import (
+    DecouplingError,
+    centred_periodic_modes,
+    decoupled_factors,
+)
 from rotorrandom.periodic.propagation import default_substeps_per_rev, interval_maps
 from rotorrandom.periodic.system import as_periodic_system
 from rotorrandom.threads import one_blas_thread
@@ -270,16 +274,7 @@ def _magnus_factors(system: Any, M: int, total: int) -> FloquetFactors:
     exponents = np.log(mult) / (2 * np.pi)
     exponents = exponents + 1j * branch_from_mean(system, vec, exponents)
     q = np.fft.fftfreq(M, 1.0 / M)
-    for _ in range(8):  # centre each column's FFT on harmonic 0 (one pass normally suffices)
-        psi = running[:M] @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-        energy = (np.abs(np.fft.fft(psi, axis=0)) ** 2).sum(axis=1)  # (M, n)
-        shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
-        if not np.any(shift):
-            break
-        exponents = exponents + 1j * shift
-    else:
-        psi = running[:M] @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-        energy = (np.abs(np.fft.fft(psi, axis=0)) ** 2).sum(axis=1)
+    exponents, psi, energy = centred_periodic_modes(running[:M], vec, exponents)
     outer = np.abs(q) > M // 4
     tail = float((energy[outer].sum(axis=0) / energy.sum(axis=0)).max())
     if tail > _MODE_TAIL:
