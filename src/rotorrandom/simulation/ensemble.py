@@ -46,6 +46,7 @@ from tqdm.auto import tqdm
 from rotorrandom import units
 from rotorrandom.errors import InputError, RotorRandomWarning, user_stacklevel
 from rotorrandom.periodic import as_periodic_system, covariance, discretize
+from rotorrandom.periodic.discretization import psd_square_root
 from rotorrandom.periodic.floquet import require_stable_multipliers
 from rotorrandom.periodic.floquet_factor import FloquetFactorisationError, floquet_covariance
 from rotorrandom.periodic.propagation import prefix_sequence
@@ -114,8 +115,9 @@ class EnsembleProblem:
         covariance = np.concatenate(
             [p0[None], prefix_phi[:-1] @ p0 @ np.swapaxes(prefix_phi[:-1], 1, 2) + prefix_q[:-1]]
         )
-        values, vectors = np.linalg.eigh(p0)
-        root = vectors * np.sqrt(np.clip(values, 0.0, None))
+        # the stationary start's root: the symmetric one, unique and continuous in p0
+        # like the steps' (periodic.discretization.psd_square_root)
+        root = psd_square_root(p0[None])[0]
         return cls(F, L, np.asarray(discrete.output, dtype=float), prefix, root, covariance)
 
 
