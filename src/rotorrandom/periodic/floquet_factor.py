@@ -690,7 +690,8 @@ def floquet_step_maps(system: Any, steps: int, tol: float = MODAL_TOL
     z_k = _series(w, t[:-1])
     q = psi_t[1:] @ z_k @ np.conj(np.swapaxes(psi_t[1:], 1, 2))
     q = q.real
-    return transition.real, 0.5 * (q + np.swapaxes(q, 1, 2))
+    # a real copy: a .real view would keep the complex array (twice the memory) alive
+    return np.ascontiguousarray(transition.real), 0.5 * (q + np.swapaxes(q, 1, 2))
 
 
 def _series(coefficients: np.ndarray, t: np.ndarray) -> np.ndarray:

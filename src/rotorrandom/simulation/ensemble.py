@@ -472,7 +472,11 @@ def simulate(
             # lazily: distributed costs 0.3 s to import (measured), paid only with a client
             from distributed import as_completed
 
-            shared = client.scatter(problem, broadcast=True)
+            # a fresh key each call (hash=False): with the content hash, a second call on
+            # the same problem re-used the key that the first call's release was
+            # removing, and its blocks failed with "lost dependencies"
+            # (benchmarks/bench_simulate.py, two identical problems in a row)
+            shared = client.scatter(problem, broadcast=True, hash=False)
             futures = [
                 client.submit(simulate_block, shared, size, *args, stream, config, **kwargs,
                               pure=False)
