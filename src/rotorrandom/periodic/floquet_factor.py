@@ -554,25 +554,8 @@ def white_noise_psd(
     n, p = system.n_states, system.n_outputs
     S = 2 * L + 1
     b, c = modal.b, modal.c  # (S, n, m), (S, p, n), index r + L
-    # G_q for q = -2L..2L: sum over r with both r and r + q in -L..L
-    Q = 4 * L + 1
-    g = np.zeros((Q, n, n), dtype=complex)
-    bs = np.conj(b) @ s0  # conj(b~_r) S0, (S, n, m)
-    for q in range(-2 * L, 2 * L + 1):
-        lo, hi = max(-L, -L - q), min(L, L - q)
-        if lo > hi:
-            continue
-        r = np.arange(lo, hi + 1) + L
-        g[q + 2 * L] = np.einsum("rjm,rlm->jl", bs[r], b[r + q])
-    qs = np.arange(-2 * L, 2 * L + 1)
-    z = g / (1j * qs[:, None, None] - np.conj(lam)[None, :, None] - lam[None, None, :])
-    # e_{r j} = sum_q Z_{q j l} c~_{-r-q}[:, l]: for each r, over q with |r + q| <= L
-    e = np.zeros((S, n, p), dtype=complex)
-    for r in range(-L, L + 1):
-        lo, hi = max(-2 * L, -L - r), min(2 * L, L - r)
-        qq = np.arange(lo, hi + 1)
-        c_sel = c[-r - qq + L]  # c~_{-r-q}: (len, p, n)
-        e[r + L] = np.einsum("qjl,qpl->jp", z[qq + 2 * L], c_sel)
+    z = _noise_poles(b, s0, lam, L)  # Z_q, q = -2L..2L
+    e = _pole_weights(z, c, L)  # e_{r j}, r = -L..L
     c_conj = np.conj(c[::-1])  # index r + L: conj(c~_{-r}), (S, p, n)
     if diagonal:
         # residue of output a at pole (r, j): conj(c~_{-r})[a, j] e_{r j}[a]
@@ -590,6 +573,43 @@ def white_noise_psd(
         return out
     out = out.reshape(omega.size, p, p)
     return out + np.conj(np.swapaxes(out, 1, 2))
+
+
+def _noise_poles(b: np.ndarray, s0: np.ndarray, lam: np.ndarray, L: int) -> np.ndarray:
+    """``Z_q = G_q / (i q - conj(lambda_j) - lambda_l)``, q = -2L..2L: (4L+1, n, n).
+
+    ``G_q = sum_r conj(b~_r) S0 b~_{r+q}^T`` over the r with both r and r + q in
+    -L..L: one matrix product per q over the stacked (r, input) axis, a contiguous
+    column range of each factor.
+    """
+    S, n, m = b.shape
+    left = (np.conj(b) @ s0).transpose(1, 0, 2).reshape(n, S * m)  # column r m + i
+    right = b.transpose(1, 0, 2).reshape(n, S * m)
+    g = np.zeros((4 * L + 1, n, n), dtype=complex)
+    for q in range(-2 * L, 2 * L + 1):
+        lo, hi = max(-L, -L - q), min(L, L - q)  # r in lo..hi
+        if lo <= hi:
+            a, z = (lo + L) * m, (hi + L + 1) * m
+            g[q + 2 * L] = left[:, a:z] @ right[:, a + q * m:z + q * m].T
+    qs = np.arange(-2 * L, 2 * L + 1)
+    return g / (1j * qs[:, None, None] - np.conj(lam)[None, :, None] - lam[None, None, :])
+
+
+def _pole_weights(z: np.ndarray, c: np.ndarray, L: int) -> np.ndarray:
+    """``e_r = sum_q Z_q c~_{-r-q}^T`` for r = -L..L: (2L+1, n, p).
+
+    With u = r + q this is the convolution ``e_r = sum_u Z_{-(r-u)} a_u``,
+    ``a_u = c~_{-u}^T`` (|u| <= L; every |u - r| <= 2L is in Z's range), taken by the
+    DFT of length P >= 4L + 1: the full convolution's indices 2L..4L (r = -L..L)
+    receive no wrap-around (those past P land below 2L). The n-contraction is
+    one (n, n) @ (n, p) product per Fourier index, O(P n^2 p) in all against
+    O(L^2 n^2 p) for the direct sum. The FFT's rounding is relative to the largest
+    terms (as :func:`side_band_rows`; tests against the Hill route).
+    """
+    size = scipy.fft.next_fast_len(4 * L + 1)
+    z_hat = scipy.fft.fft(z[::-1], n=size, axis=0)  # index i: Z_{2L - i}
+    a_hat = scipy.fft.fft(np.swapaxes(c[::-1], 1, 2), n=size, axis=0)  # index k: a_{k - L}
+    return scipy.fft.ifft(z_hat @ a_hat, axis=0)[2 * L:4 * L + 1]
 
 
 class FloquetCovariance(NamedTuple):
