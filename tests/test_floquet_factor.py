@@ -407,3 +407,44 @@ def test_step_maps_in_closed_form_on_the_packaged_blade():
     # measured 4.5e-11 (Phi) and 7.5e-12 (Q) of the largest entry
     assert np.abs(phi - phi_ref).max() < 1e-9 * np.abs(phi_ref).max()
     assert np.abs(q - q_ref).max() < 1e-9 * np.abs(q_ref).max()
+
+
+@pytest.mark.slow
+def test_packaged_blade_floquet_psd_against_monte_carlo():
+    """The 20-element blade's PSD (issue 27's system) against a Welch Monte Carlo.
+
+    The blade with reverse flow at mu = 0.3, stress outputs and the gust filter (41
+    states, 60 outputs), driven by unit white noise; ``simulate`` (exact
+    discretisation, independent of the factorisation) of 128 records of 64 rev at
+    256 steps per rev (aliasing from above 128/rev is negligible; at 64 steps per
+    rev the outer moments' aliased content gave |z| up to 11), Welch segments of
+    16 rev. Measured: max |z| 3.3 over 193 bins 0-12/rev and 58 outputs, mean z
+    0.05-0.29.
+    """
+    from rotorrandom.blade.forward_flight import forward_flight_system
+    from rotorrandom.simulation.ensemble import simulate
+    from rotorrandom.studies.bending import read_blade_case
+    from rotorrandom.studies.forward_flight import _with_stress
+
+    built = read_blade_case("articulated").build()
+    model = built.blade.discretize(20)
+    blade = forward_flight_system(model, 0.3, modes=model.elements, input="gust",
+                                  reverse_flow=True, theory="strip")
+    gust = built.gust_spectrum.to_azimuth(float(model.rotor_speed))
+    system = _with_stress(blade, model).series([gust.shaping_filter()])
+    ds = simulate(system, revolutions=64, realizations=128, rng=11, steps_per_rev=256,
+                  segment_revolutions=16)
+    omega = ds.omega.values
+    band = (omega >= 0.0) & (omega <= 12.0)
+    exact = harmonic_psd(system, white(1), omega[band], diagonal=True)
+    assert exact.attrs["route"] == "floquet"
+    se = ds.psd_standard_error.values[band]
+    live = np.all(se > 0, axis=0)  # the hinged root's moment and stress are zero
+    assert live.sum() == 58
+    z = (ds.psd.values[band][:, live] - exact.values[:, live]) / se[:, live]
+    # 193 x 58 correlated bins: |z| < 5 (family-wise < 1 % even if all were independent)
+    assert np.max(np.abs(z)) < 5.0
+    # the mean over the band per output: 2 bins per independent value (Hann) and 3
+    # cyclic copies in 0-12/rev as in test_simulate's check; 4 sigma of their mean
+    independent = band.sum() / 2 / 3
+    assert np.max(np.abs(z.mean(axis=0))) < 4.0 / np.sqrt(independent)
