@@ -114,6 +114,34 @@ def test_white_noise_psd_and_coloured_psd_equal_the_hill_route(seed):
     assert np.max(np.abs(fast - hill)) < 1e-10 * np.max(np.abs(hill))
 
 
+@pytest.mark.parametrize(("spectrum", "form"), [
+    ("first-order", "shaping filter"), ("dryden", "side bands"), ("von-karman", "side bands")])
+def test_rational_input_spectrum_through_its_shaping_filter_equals_the_hill_route(
+    spectrum, form
+):
+    """A one-input system under a gust spectrum: Floquet against the Hill route.
+
+    The first-order spectrum is rational: the Floquet route puts its exact
+    shaping filter in series and takes the pole-residue form. The Dryden filter's
+    double pole makes the series' monodromy defective: the side-band rows under
+    the spectrum itself. The von Karman filter is a rational approximation (2 %):
+    refused, the side-band rows. The Hill route with the spectrum as given is the
+    reference either way (1e-10 of the peak: both exact; the Hill route's rounding
+    bound is 1e-2 rtol = 1e-10).
+    """
+    from rotorrandom.spectra import Dryden, FirstOrder, VonKarman
+
+    system = random_system(2, m=1)
+    gust = (FirstOrder(bandwidth=1.5, intensity=0.7) if spectrum == "first-order" else
+            (Dryden if spectrum == "dryden" else VonKarman)(
+                sigma=1.0, scale_length=3.0, airspeed=2.0).to_azimuth(1.0))  # per rev
+    omega = np.linspace(-4.0, 4.0, 41)
+    hill = harmonic_psd(system, gust, omega, harmonics=40, method="hill").values
+    fast = harmonic_psd(system, gust, omega, method="floquet")
+    assert fast.attrs["floquet_form"] == form
+    assert np.max(np.abs(fast.values - hill)) < 1e-10 * np.max(np.abs(hill))
+
+
 @pytest.mark.parametrize("seed", [0, 4])
 def test_floquet_covariance_equals_magnus_covariance(seed):
     system = random_system(seed)

@@ -29,7 +29,7 @@ batched over frequencies (``numpy.linalg.solve`` on stacks).
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import xarray as xr
@@ -273,22 +273,88 @@ def _constant_input(input_psd: Callable, omega: np.ndarray, N: int, m: int) -> n
 
 def _psd_floquet(
     system: Any, input_psd: Callable, omega: np.ndarray, rtol: float, diagonal: bool
-) -> tuple[np.ndarray, int]:
-    """The time-averaged PSD by the Floquet factorisation: (w, p, p) or (w, p), and 2L."""
+) -> tuple[np.ndarray, int, str]:
+    """The time-averaged PSD by the Floquet factorisation: (w, p, p) or (w, p), 2L, form.
+
+    A rational input spectrum is moved into the system as its shaping filter
+    (:func:`_through_shaping_filter`), so that the pole-residue form applies.
+    """
     tol = min(max(1e-12, 1e-2 * rtol), 1e-4)
-    factors = floquet_factors(system)
-    require_confirmed_stable(system, factors.multipliers, factors.exponents)
-    rows_n = 2 * modal_coefficients(system, tol).harmonics
+    driven = _shaping_series(system, input_psd)
+    if driven is not None:
+        try:  # a repeated filter pole (Dryden) makes the series' monodromy defective
+            rows_n = _confirmed_rows(driven.system, tol)
+        except FloquetFactorisationError:
+            rows_n = None
+        if rows_n is not None and _filter_is_exact(driven.filter, input_psd, omega, rows_n):
+            white = np.full((1, 1), 1.0 / (2.0 * np.pi), dtype=complex)
+            psd = white_noise_psd(driven.system, white, omega, tol, diagonal=diagonal)
+            return psd, rows_n, "shaping filter"
+    rows_n = _confirmed_rows(system, tol)
     s0 = None if np.any(system.d) else _constant_input(
         input_psd, omega, rows_n, system.n_inputs
     )
     if s0 is not None:
-        return white_noise_psd(system, s0, omega, tol, diagonal=diagonal), rows_n
+        return white_noise_psd(system, s0, omega, tol, diagonal=diagonal), rows_n, "constant"
     rows, N = side_band_rows(system, omega, tol)
     psd = _psd_from_rows(system, input_psd, omega, rows, N)
     if diagonal:
         psd = np.real(np.diagonal(psd, axis1=1, axis2=2))
-    return psd, N
+    return psd, N, "side bands"
+
+
+def _confirmed_rows(system: Any, tol: float) -> int:
+    """Factorise, confirm stability (both routes), and return the side-band count 2L."""
+    factors = floquet_factors(system)
+    require_confirmed_stable(system, factors.multipliers, factors.exponents)
+    return 2 * modal_coefficients(system, tol).harmonics
+
+
+class _Shaped(NamedTuple):
+    system: Any  # the system in series with the filter
+    filter: Any  # the input spectrum's ShapingFilter
+
+
+def _shaping_series(system: Any, input_psd: Callable) -> _Shaped | None:
+    """The system in series with a rational input spectrum's shaping filter, or None.
+
+    A one-input system under a rational spectrum (``input_psd.is_rational``, e.g.
+    the Dryden or first-order gust) has the same output PSD as the system in
+    series with the spectrum's shaping filter under white noise of two-sided PSD
+    ``1 / (2 pi)`` (the filter's convention); the latter takes the pole-residue
+    form of :func:`~rotorrandom.periodic.floquet_factor.white_noise_psd`, O(L n p)
+    per frequency instead of the side-band rows' FFTs (3.1 -> 0.34 s for the
+    20-element blade's 600-frequency PSD at mu = 0.8, agreeing to 2e-13 of the
+    peak). Used only after :func:`_filter_is_exact`.
+    """
+    if system.n_inputs != 1 or not getattr(input_psd, "is_rational", False):
+        return None
+    try:
+        shaping = input_psd.shaping_filter()
+    except InputError:
+        return None
+    return _Shaped(system.series([shaping]), shaping)
+
+
+def _filter_is_exact(shaping: Any, input_psd: Callable, omega: np.ndarray, N: int) -> bool:
+    """Whether the filter's PSD is ``input_psd`` on every frequency the side bands reach.
+
+    To :data:`_FILTER_RTOL` of the spectrum's largest value there, on ``omega + k``,
+    |k| <= N (an approximate filter is refused and the side-band rows are used).
+    """
+    freqs = (omega[:, None] + np.arange(-N, N + 1)[None, :]).reshape(-1)
+    given = np.real(np.asarray(input_psd(freqs), dtype=complex)).reshape(-1)
+    own = np.real(np.asarray(shaping.psd(freqs), dtype=complex)).reshape(-1)
+    if given.size != freqs.size or own.size != freqs.size:
+        return False
+    scale = float(np.abs(given).max())
+    return scale > 0.0 and float(np.abs(own - given).max()) <= _FILTER_RTOL * scale
+
+
+#: Largest difference of a shaping filter's PSD from the input spectrum, relative
+#: to the spectrum's peak, for :func:`_through_shaping_filter` to use it (the
+#: filters of rational spectra agree to ~1e-15).
+_FILTER_RTOL = 1e-12
 
 
 @one_blas_thread()
@@ -356,8 +422,11 @@ def harmonic_psd(
         or (omega, output) real with ``diagonal``.
         attrs: ``sides="two"``, ``frequency_unit="per rev"``,
         ``harmonics`` (N used), ``method="harmonic"``, ``route`` ("floquet" or
-        "hill"), ``harmonic_change`` (the last relative change, automatic N of the
-        Hill route only).
+        "hill"), ``floquet_form`` (Floquet route: ``"constant"``, the pole-residue
+        form under a constant input spectrum; ``"shaping filter"``, the same with a
+        rational one-input spectrum's exact filter in series; ``"side bands"``, the
+        side-band rows under the spectrum as given), ``harmonic_change`` (the last
+        relative change, automatic N of the Hill route only).
 
     Raises
     ------
@@ -386,8 +455,9 @@ def harmonic_psd(
     psd = None
     if method != "hill":
         try:
-            psd, N = _psd_floquet(system, input_psd, omega, rtol, diagonal)
+            psd, N, form = _psd_floquet(system, input_psd, omega, rtol, diagonal)
             attrs["route"] = "floquet"
+            attrs["floquet_form"] = form
         except FloquetFactorisationError:
             if method == "floquet":
                 raise
