@@ -66,6 +66,37 @@ def test_forward_flight_changes_the_result_and_varies_over_azimuth():
     assert np.abs(off.rms_moment.values[1:] / study.rms_moment.values[1:] - 1).max() > 0.01
 
 
+
+def test_forward_flight_psds_keep_all_modes_and_equal_the_hill_route():
+    """The study's PSDs (all modes, Floquet factorisation) against the Hill route.
+
+    The Hill matrix's eigen-decomposition of the same 10-element system (more
+    modes than the former 8-mode PSD system, whose error was 3e-4 of the peak)
+    under the gust spectrum as given (2K harmonics); both exact, so they agree to
+    rounding (1e-8 of each output's peak, issue 27's bound).
+    """
+    elements = 10
+    from rotorrandom.blade.forward_flight import forward_flight_system
+    from rotorrandom.periodic import harmonic_psd
+    from rotorrandom.studies.forward_flight import _with_stress
+
+    study = forward_flight_study("articulated", 0.3, elements=elements, azimuth_steps=16)
+    assert study.attrs["psd_modes"] == elements
+    built = load_blade_case("articulated").build()
+    model = built.blade.discretize(elements)
+    system = _with_stress(forward_flight_system(model, 0.3, modes=elements, input="gust",
+                                                reverse_flow=True, theory="strip"), model)
+    omega_rotor = float(model.rotor_speed)
+    omega_rev = study.omega.values / omega_rotor
+    hill = harmonic_psd(system, built.gust_spectrum.to_azimuth(omega_rotor), omega_rev,
+                        harmonics=2 * system.harmonics, method="hill", diagonal=True).values
+    m = model.elements
+    for j, q in enumerate(("deflection", "moment", "stress")):
+        ref = hill[:, j * m:(j + 1) * m] / omega_rotor  # per rad/s, as the study
+        got = study[f"{q}_psd"].values
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-8 * ref.max())
+
+
 def test_the_flight_table_of_a_case_file(tmp_path):
     text = load_blade_case("articulated")  # the packaged file's [blade] with a [flight]
     source = (tmp_path / "case.toml")

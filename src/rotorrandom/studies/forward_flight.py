@@ -48,15 +48,43 @@ __all__ = ["LEVELS", "flight_settings", "forward_flight_study"]
 #: Levels of the level-crossing rates, multiples of the time-averaged RMS (as hover).
 LEVELS = (1.0, 2.0, 3.0)
 
-#: Hover modes of the system whose harmonic transfer gives the PSDs (the RMS values
-#: use all modes). The discarded modes respond quasi-statically (mode acceleration,
-#: :func:`rotorrandom.blade.forward_flight_system` with ``modes``); their resonance,
-#: far above the gust band, is left out of the PSD. Harmonics of the transfer: twice
-#: the coefficients' (articulated case, mu = 0.3: 4 times as many change the PSD by
+#: Hover modes of the reduced system whose harmonic transfer gives the PSDs where the
+#: Floquet factorisation of the whole blade is refused (the Hill route's cost grows
+#: as the cube of the states). The discarded modes respond quasi-statically (mode
+#: acceleration, :func:`rotorrandom.blade.forward_flight_system` with ``modes``);
+#: their resonance, far above the gust band, is left out of the PSD: measured for
+#: the articulated case (20 elements, reverse flow), 3.4e-4 (mu = 0.3) and 5.2e-4
+#: (mu = 0.8) of an output's peak, band variances within 0.04 %. Harmonics of the
+#: transfer: twice the coefficients' (mu = 0.3: 4 times as many change the PSD by
 #: 1e-11 of its largest value, measured).
 PSD_MODES = 8
 
 _UNITS = {"deflection": "m", "moment": "N m", "stress": "Pa"}
+
+
+def _time_averaged_psd(
+    system: PeriodicSystem, model: Any, mu: float, settings: dict, spectrum: Any,
+    omega: np.ndarray,
+) -> tuple[xr.DataArray, int]:
+    """The outputs' time-averaged PSDs (two-sided, per rev) and the modes they keep.
+
+    All modes by the Floquet factorisation, exact to the model (the factors of the
+    covariance's system are shared: 0.10 s for 600 frequencies at mu = 0.3, 0.36 s
+    at 0.8, against 0.45 and 0.40 s for the former 8-mode system). Where the
+    factorisation is refused, the first :data:`PSD_MODES` modes with their
+    mode-acceleration outputs by the default route.
+    """
+    from rotorrandom.periodic.floquet_factor import FloquetFactorisationError
+
+    try:
+        psd = harmonic_psd(system, spectrum, omega, method="floquet", diagonal=True)
+        return psd, int(model.elements)
+    except FloquetFactorisationError:
+        modes = min(int(model.elements), PSD_MODES)
+        reduced = _with_stress(forward_flight_system(model, mu, modes=modes, **settings), model)
+        psd = harmonic_psd(reduced, spectrum, omega, harmonics=2 * max(system.harmonics, 1),
+                           diagonal=True)
+        return psd, modes
 
 
 def _rice(level: np.ndarray, s1: np.ndarray, s2: np.ndarray, r: np.ndarray) -> np.ndarray:
@@ -208,10 +236,6 @@ def forward_flight_study(
     settings = {"input": kind, "reverse_flow": reverse, "theory": theory}
     mark("periodic system of the blade in forward flight")
     system = _with_stress(forward_flight_system(model, mu, modes=m, **settings), model)
-    # the PSDs from the first PSD_MODES modes with the mode-acceleration outputs
-    reduced = _with_stress(
-        forward_flight_system(model, mu, modes=min(m, PSD_MODES), **settings), model
-    )
     outputs = ["deflection", "moment"] + (["stress"] if model.stress_matrix is not None else [])
     driven = system.series([shaping])
     mark(f"periodic covariance over the revolution ({steps} azimuths)")
@@ -237,8 +261,7 @@ def forward_flight_study(
 
     omega_rev = np.linspace(0.0, schema.bending.omega_max_per_rev, PSD_POINTS)
     mark(f"time-averaged PSDs (harmonic transfer, {PSD_POINTS} frequencies)")
-    psd = harmonic_psd(reduced, spectrum, omega_rev, harmonics=2 * max(system.harmonics, 1),
-                       diagonal=True)
+    psd, psd_modes = _time_averaged_psd(system, model, mu, settings, spectrum, omega_rev)
     diagonal = np.real(psd.values) / omega_rotor  # per rad/s
 
     station = np.asarray(model.positions, dtype=float)
@@ -287,7 +310,7 @@ def forward_flight_study(
         "coefficients": "truncated" if reverse and has_reverse_flow(model, mu) else "exact",
         "covariance_harmonics": int(cov.attrs.get("harmonics", 0)),
         "psd_harmonics": int(psd.attrs.get("harmonics", 0)),
-        "psd_modes": int(reduced.n_states // 2),
+        "psd_modes": psd_modes,
         "route": "periodic-lyapunov",
         "blade": built.blade.name,
         "elements": int(model.elements),
