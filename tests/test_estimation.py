@@ -12,8 +12,10 @@ import math
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.linalg
 import scipy.signal
+import scipy.special
 import scipy.stats
 
 from rotorrandom.errors import InputError, RecordError
@@ -294,11 +296,23 @@ def test_peaks_against_exact_sampled_probabilities_and_cartwright_longuet_higgin
         d = np.sqrt(np.diag(cov))
         corr = cov / np.outer(d, d)  # standardised: corr(u1, u2) -> -1 as dt -> 0
         p_peak = 0.25 + math.asin(corr[0, 1]) / (2 * np.pi)
-        mvn = scipy.stats.multivariate_normal(
-            np.zeros(3), corr, allow_singular=True, abseps=1e-9, releps=1e-9, maxpts=10**6
-        )
-        # P(peak and x1 > a) = P(-u1 < 0, -u2 < 0, -x1/sigma < -a/sigma)
-        joint = np.array([mvn.cdf([0.0, 0.0, -a / d[2]]) for a in levels])
+        # P(peak and x1 > a): given z3 = x1 / d3 = t, (z1, z2) is Gaussian with equal
+        # means c t and variances 1 - c^2 (c = corr13 = corr23), correlation rho, so
+        # P(z1 > 0, z2 > 0 | t) = Phi2(h, h; rho) = Phi(h) - 2 T(h, sqrt((1-rho)/(1+rho)))
+        # (Owen's T; Owen 1956), h = c t / sqrt(1 - c^2); one deterministic quadrature
+        # in t (scipy's trivariate cdf is quasi-Monte Carlo: its 1e-4 scatter, set by
+        # the random state the tests before left, made this check fail now and then)
+        c = corr[0, 2]
+        rho = (corr[0, 1] - c * c) / (1 - c * c)
+        slope = math.sqrt((1 - rho) / (1 + rho))
+
+        def integrand(t: float) -> float:
+            h = c * t / math.sqrt(1 - c * c)
+            both = scipy.stats.norm.cdf(h) - 2 * scipy.special.owens_t(h, slope)
+            return scipy.stats.norm.pdf(t) * both
+
+        joint = np.array([scipy.integrate.quad(integrand, a / d[2], np.inf, epsabs=1e-13,
+                                               epsrel=1e-12, limit=200)[0] for a in levels])
         return p_peak / dt, joint / p_peak
 
     eta = np.array([-1.0, 0.0, 1.0, 2.0])
@@ -309,7 +323,7 @@ def test_peaks_against_exact_sampled_probabilities_and_cartwright_longuet_higgin
     # binomial error per level; successive peaks are weakly correlated, so 5 sigma
     assert np.all(np.abs(frac - exceed) < 5 * np.sqrt(exceed * (1 - exceed) / peaks.size))
     # the sampled probabilities tend to Rice's peak rate and the C&LH distribution as
-    # dt -> 0, with an O(dt) bias here (m6 infinite): measured -0.39 dt and 0.11 dt
+    # dt -> 0, with an O(dt) bias here (m6 infinite): measured -0.39 dt and at most 0.116 dt
     fine = 0.005
     rate_fine, exceed_fine = sampled(fine, eta * sigma)
     assert rate_fine == pytest.approx(peak_rate(spec), rel=0.5 * fine)
