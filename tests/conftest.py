@@ -16,6 +16,27 @@ settings.register_profile("rotorrandom", derandomize=True, database=None)
 settings.load_profile("rotorrandom")
 
 
+def pytest_configure(config):
+    """One BLAS thread in each pytest-xdist worker (``make test`` runs one per core).
+
+    Two workers with OpenBLAS's default of a thread per core put four threads on two
+    cores; the reference routes the package does not wrap in
+    :func:`rotorrandom.threads.one_blas_thread` (the Hill matrices of the tests) then
+    wait for each other: measured, the random-system side-band check took 33 s in a
+    loaded full run against 0.4 s at one thread. The limit is process-wide and stays
+    for the session; ``tests/test_threads.py`` sets its own limit of 2 where it checks
+    the decorator. A run without xdist keeps the user's setting.
+    """
+    import os
+
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        import numpy  # noqa: F401  (numpy's and scipy's BLAS loaded before the limit)
+        import scipy.linalg  # noqa: F401
+        from threadpoolctl import threadpool_limits
+
+        config._rotorrandom_blas_limit = threadpool_limits(limits=1, user_api="blas")
+
+
 # ------------------------------------------------------------- how make test shares work
 #: test files whose tests are long (dask clusters, subprocesses, command runs): started
 #: first, so that the last tests of `make test` are short ones and both workers finish
