@@ -12,6 +12,9 @@ first-order gust filter appended), the system of ``rotorrandom fatigue`` and
 - the periodic covariance by the factorisation (``covariance(method="floquet")``)
   against the harmonic-domain Lyapunov solve (``method="spectral"``, GMRES);
 - the cost exponent in the number of elements of the Floquet PSD;
+- the bending study's PSD under the gust spectrum (20 elements, mu = 0.8, 600
+  frequencies): the gust's shaping filter in series and the pole-residue form
+  (the default) against the side-band rows under the spectrum, each factorised afresh;
 - ``floquet_factor.side_band_rows`` of the 20-element blade at mu = 0.8 on 120
   frequencies, the correlation over r by FFT (``fft=True``) against the dense product
   (``fft=False``, the former route), after one shared factorisation.
@@ -101,13 +104,41 @@ def side_band_rows_fft(elements: int = 20, mu: float = 0.8) -> None:
           f"diff/row peak {diff:.1e}", flush=True)
 
 
+def coloured_input_forms(elements: int = 20, mu: float = 0.8) -> None:
+    """The bending study's PSD (600 freq, first-order gust as a spectrum): the shaping
+    filter in series and the pole-residue form (default) against the side-band rows
+    under the spectrum (the former route), each on its own fresh factorisation."""
+    from rotorrandom.periodic.harmonic import _psd_from_rows
+
+    built = read_blade_case("articulated").build()
+    model = built.blade.discretize(elements)
+    system = _with_stress(forward_flight_system(model, mu, modes=model.elements, input="gust",
+                                                reverse_flow=True, theory="strip"), model)
+    spectrum = built.gust_spectrum.to_azimuth(float(model.rotor_speed))
+    omega = np.linspace(0.0, 10.0, 600)
+    t_fast, fast = timed(lambda: harmonic_psd(system, spectrum, omega, diagonal=True))
+
+    def side_bands():
+        rows, N = floquet_factor.side_band_rows(system, omega, 1e-10)
+        psd = _psd_from_rows(system, spectrum, omega, rows, N)
+        return np.real(np.diagonal(psd, axis1=1, axis2=2))
+
+    t_rows, rows = timed(side_bands)
+    diff = float(np.max(np.abs(fast.values - rows)) / np.max(np.abs(rows)))
+    print(f"coloured input, {elements} elements, mu = {mu}, 600 freq: "
+          f"{fast.attrs['floquet_form']} {t_fast:.2f} s  side bands {t_rows:.2f} s  ratio "
+          f"{t_rows / t_fast:.1f}  diff/peak {diff:.1e}", flush=True)
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     if quick:
         compare(8, 0.3, hill=True)
         side_band_rows_fft(8)
+        coloured_input_forms(8, 0.3)
         return
     side_band_rows_fft()
+    coloured_input_forms()
     compare(8, 0.3, hill=True)
     compare(20, 0.3, hill=True)
     compare(20, 0.8, hill=False)
