@@ -102,9 +102,6 @@ _MAX_AZIMUTH = 8192
 #: its peak, so those (level, azimuth) pairs are left out of the azimuth sum (relative
 #: effect below 1e-14 on a 1024-point sum, far under the 1e-12 the routes are tested to).
 _NEGLIGIBLE_Z = 9.0
-#: Share of (level, azimuth) pairs within :data:`_NEGLIGIBLE_Z` above which the rates are
-#: evaluated on the whole grid (and masked) rather than gathered.
-_DENSE_FRACTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -558,25 +555,57 @@ def crossing_intensity(
     with np.errstate(divide="ignore", invalid="ignore"):
         corr = np.where(sigma * rate_sigma > 0, cov / (sigma * rate_sigma), 0.0)
     out = np.empty(u.shape)
-    block = max(1, 2_000_000 // steps)
     for j in range(p):
         # azimuths with the same statistics and mean (all of them in hover) have the same
-        # rates: each distinct one is evaluated once and the columns repeated for the sum
+        # rates: each distinct one is evaluated once, weighted by how often it occurs
         columns = np.column_stack([mean[:, j], mean_rate[:, j], sigma[:, j], rate_sigma[:, j],
                                    corr[:, j]])
         _, first, repeat = np.unique(_row_bytes(columns), return_index=True,
                                      return_inverse=True)
-        if first.size == steps:  # all distinct: in azimuth order, summed as they come
+        if first.size == steps:  # all distinct: in azimuth order
             first = np.arange(steps)
-        repeat = repeat.reshape(-1)
+            weight = np.ones(steps)
+        else:
+            weight = np.bincount(repeat.reshape(-1), minlength=first.size).astype(float)
         rice = _RiceAtAzimuths(*columns[first].T)
-        for start in range(0, u.shape[1], block):
-            sl = slice(start, start + block)
-            z = (u[j, sl, None] - mean[None, first, j]) / sigma[None, first, j]
-            rates = rice.rates(z)
-            if first.size < steps:
-                rates = rates[:, repeat]
-            out[j, sl] = rates.mean(axis=1) * 2 * np.pi
+        out[j] = _azimuth_sum(u[j], rice, mean[first, j], sigma[first, j], weight)
+    return out * (2 * np.pi / steps)
+
+
+#: Most (level, azimuth) pairs gathered at a time by :func:`_azimuth_sum`.
+_PAIRS_PER_BATCH = 2_000_000
+
+
+def _azimuth_sum(levels: np.ndarray, rice: _RiceAtAzimuths, mean: np.ndarray,
+                 sigma: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """``sum_a weight_a nu+(u, a)`` for every level u, over the pairs with |z| < 9 only.
+
+    At azimuth a the levels within reach, ``|u - s_d(a)| < _NEGLIGIBLE_Z sigma(a)``,
+    are one index range of the sorted levels (two binary searches), so the pairs are
+    gathered in O(pairs) without forming the (level, azimuth) grid: for a periodic
+    mean much larger than sigma (forward flight) only a few per cent of the grid
+    count. The pairs are taken in batches of at most :data:`_PAIRS_PER_BATCH`.
+    """
+    order = np.argsort(levels, kind="stable")
+    sorted_levels = levels[order]
+    lo = np.searchsorted(sorted_levels, mean - _NEGLIGIBLE_Z * sigma, side="right")
+    hi = np.searchsorted(sorted_levels, mean + _NEGLIGIBLE_Z * sigma, side="left")
+    counts = np.maximum(hi - lo, 0)
+    ends = np.cumsum(counts)
+    total = np.zeros(levels.size)
+    start = 0
+    while start < counts.size:
+        base = int(ends[start - 1]) if start else 0
+        stop = max(start + 1, int(np.searchsorted(ends, base + _PAIRS_PER_BATCH, side="right")))
+        c = counts[start:stop]
+        at = np.repeat(np.arange(start, stop), c)
+        index = np.repeat(lo[start:stop] - (np.cumsum(c) - c), c) + np.arange(int(c.sum()))
+        z = (sorted_levels[index] - mean[at]) / sigma[at]
+        total += np.bincount(index, weights=rice.rate_at(z, at) * weight[at],
+                             minlength=levels.size)
+        start = stop
+    out = np.empty(levels.size)
+    out[order] = total
     return out
 
 
@@ -587,7 +616,7 @@ def _row_bytes(rows: np.ndarray) -> np.ndarray:
 
 
 class _RiceAtAzimuths:
-    """:func:`upcrossing_rate_with_mean` on a (level, azimuth) grid of standardised levels.
+    """:func:`upcrossing_rate_with_mean` at (level, azimuth) pairs of standardised levels.
 
     The factors that depend on the azimuth alone are formed once per azimuth instead of
     once per (level, azimuth) pair, in the same order of operations as
@@ -606,21 +635,9 @@ class _RiceAtAzimuths:
         self.scale = math.sqrt(2 * np.pi) * sigma
         self.sigma = sigma
 
-    def rates(self, z: np.ndarray) -> np.ndarray:
-        """Rates at standardised levels ``z[level, azimuth] = (u - s_d) / sigma``; zero
-        where ``|z| >= _NEGLIGIBLE_Z`` (below 2.6e-18 of the peak)."""
-        inside = np.abs(z) < _NEGLIGIBLE_Z
-        if inside.mean() > _DENSE_FRACTION:  # most pairs count: no gather and scatter
-            with np.errstate(invalid="ignore", over="ignore"):
-                values = self._rate(z, slice(None))
-            return np.where(inside, values, 0.0)
-        level, at = np.nonzero(inside)
-        rate = np.zeros(z.shape)
-        rate[level, at] = self._rate(z[level, at], at)
-        return rate
-
-    def _rate(self, z: np.ndarray, at: Any) -> np.ndarray:
-        """The rate at z and the azimuth indices ``at`` (broadcast against z)."""
+    def rate_at(self, z: np.ndarray, at: Any) -> np.ndarray:
+        """The rate at standardised levels ``z = (u - s_d) / sigma`` and the azimuth
+        indices ``at`` (broadcast against z)."""
         if np.any(self.sigma[at] <= 0):
             raise InputError("sigma: allowed are standard deviations > 0 (a zero random "
                              "part is the deterministic cycle: deterministic_damage)")
