@@ -21,7 +21,7 @@ from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.flapping.manoeuvre import Schedule
 from rotorrandom.periodic import PeriodicSystem
 from rotorrandom.periodic.evolutionary import _step_grid
-from rotorrandom.periodic.expm import expm_batched, pade_expm, van_loan_expm
+from rotorrandom.periodic.expm import corner_scaling, expm_batched, pade_expm, van_loan_expm
 from rotorrandom.periodic.propagation import interval_maps, substep_maps
 from rotorrandom.periodic.time_varying import TimeVaryingSystem, step_maps
 
@@ -250,3 +250,29 @@ def test_strip_flapping_maps_split_where_reverse_flow_meets_the_blade():
         assert np.abs(maps.transition[j] - phi).max() < 1e-10 * np.abs(maps.transition).max()
         assert np.abs(maps.noise_covariance[j] - q).max() < 1e-10 * np.abs(
             maps.noise_covariance).max()
+
+
+def test_van_loan_blocks_with_a_large_noise_block_equal_the_full_expm():
+    # A noise block G much larger than F (the run-down's |G|_1 = 137 against |F|_1 =
+    # 0.28) is scaled down by a power of two before the Pade (corner_scaling, an exact
+    # similarity diag(I, I / alpha)); the blocks must still be those of scipy's expm of
+    # the unscaled 2n x 2n matrix. Tolerance: both are backward stable on matrices of
+    # 1-norm ~ |F|_1 after scaling, so ~ n eps relative; 1e-12 leaves room for scipy's
+    # own scaling of the unbalanced matrix.
+    rng = np.random.default_rng(5)
+    f = 0.05 * rng.standard_normal((12, 6, 6))
+    b = rng.standard_normal((12, 6, 1))
+    g = 1e3 * (b @ np.swapaxes(b, -1, -2))
+    full = np.zeros((12, 12, 12))
+    full[:, :6, :6], full[:, :6, 6:], full[:, 6:, 6:] = f, g, -np.swapaxes(f, -1, -2)
+    want = np.array([scipy.linalg.expm(x) for x in full])
+    e11, e12 = van_loan_expm(f, g)
+    for got, block in ((e11, want[:, :6, :6]), (e12, want[:, :6, 6:])):
+        error = np.abs(got - block).max(axis=(1, 2)) / np.abs(block).max(axis=(1, 2))
+        assert error.max() < 1e-12
+    alpha = corner_scaling(f.reshape(-1, 6, 6), g.reshape(-1, 6, 6))
+    assert np.all(np.log2(alpha) == np.round(np.log2(alpha)))  # powers of two: exact
+    assert np.all(np.abs(alpha[:, None, None] * g).sum(axis=-2).max(axis=-1)
+                  <= np.abs(f).sum(axis=-2).max(axis=-1))
+    zero = corner_scaling(f[:2], np.zeros_like(f[:2]))
+    np.testing.assert_array_equal(zero, 1.0)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 
-__all__ = ["BATCHED_MAX_ORDER", "expm_batched", "pade_expm", "van_loan_expm"]
+__all__ = ["BATCHED_MAX_ORDER", "corner_scaling", "expm_batched", "pade_expm", "van_loan_expm"]
 
 #: theta_m of Higham (2005), Table 2.3 (double precision).
 _THETA = {
@@ -257,9 +257,11 @@ def van_loan_expm(f: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     triangular with (2,2) block ``(F^2k)^T``, and a polynomial p has
     ``p(-F^T) = p(-F)^T``, so each product needs three n x n products (against
     eight of the full size) and the Pade solve ``(V - U) R = (V + U)`` two n x n
-    LU factorisations (``(V - U)_22 = (V + U)_11^T``) against one of size 2n. The
-    degree and the squarings are chosen from the exact 1-norm of M, so the result
-    equals ``expm`` of the augmented matrix to rounding (tests: 1e-13 relative).
+    LU factorisations (``(V - U)_22 = (V + U)_11^T``) against one of size 2n. G is
+    first scaled by a power of two to at most F's 1-norm (:func:`corner_scaling`,
+    an exact similarity), and the degree and the squarings are chosen from the
+    exact 1-norm of the scaled M, so the result equals ``expm`` of the augmented
+    matrix to rounding (tests: 1e-13 relative).
 
     Parameters
     ----------
@@ -278,11 +280,52 @@ def van_loan_expm(f: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     shape = f.shape
     n = shape[-1]
     flat_f = f.reshape(-1, n, n)
-    flat_g = g.reshape(-1, n, n)
+    scale = corner_scaling(flat_f, g.reshape(-1, n, n))
+    flat_g = g.reshape(-1, n, n) * scale[:, None, None]
     e11 = np.empty(flat_f.shape)
     e12 = np.empty(flat_f.shape)
     chunk = max(1, _CHUNK_BYTES // (4 * n * n * 8))
     for lo in range(0, flat_f.shape[0], chunk):
         sl = slice(lo, lo + chunk)
         e11[sl], e12[sl] = _van_loan_chunk(flat_f[sl], flat_g[sl])
+    e12 /= scale[:, None, None]
     return e11.reshape(shape), e12.reshape(shape)
+
+
+#: Most halvings of the (1,2) block by :func:`corner_scaling` (2^-600 keeps any finite
+#: G normal).
+_MAX_CORNER_HALVINGS = 600
+
+
+def corner_scaling(f: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """Powers of two alpha <= 1 with ``|alpha G|_1 <= |F|_1``, per matrix of the stacks.
+
+    ``M = [[F, G], [0, -F^T]]`` is similar to ``[[F, alpha G], [0, -F^T]]`` through
+    ``S = diag(I, I / alpha)``, ``S M S^-1``, so ``exp(M)`` has the blocks ``exp(F)``
+    and ``E12 / alpha`` of the scaled matrix's, and with alpha a power of two both
+    the scaling and its inverse are exact in floating point: a block balancing in
+    the sense of Parlett & Reinsch (1969) of the augmented matrix, whose (1,2)
+    block is a noise intensity B B^T in other units than F. The Pade degree and
+    the squarings of Higham (2005, Algorithm 2.3) follow the 1-norm of the scaled
+    matrix, at most twice that of [F; 0]'s columns and of F's rows. Measured on
+    the blade's run-down (6 modes and the Dryden filter, n = 14): |G|_1 = 137
+    against |F|_1 = 0.28, so degree 13 with up to 8 squarings where degree 7 with
+    none serves.
+
+    Parameters
+    ----------
+    f, g : ndarray (J, n, n)
+        The blocks.
+
+    Returns
+    -------
+    ndarray (J,)
+        alpha; 1 where G is already the smaller (or zero).
+    """
+    size_f = np.abs(f).sum(axis=-2).max(axis=-1)
+    size_g = np.abs(g).sum(axis=-2).max(axis=-1)
+    ratio = np.divide(size_f, size_g, out=np.ones_like(size_f), where=size_g > 0)
+    with np.errstate(divide="ignore"):
+        exponent = np.floor(np.log2(ratio, out=np.full_like(ratio, -np.inf), where=ratio > 0))
+    exponent = np.clip(exponent, -_MAX_CORNER_HALVINGS, 0).astype(int)
+    return np.ldexp(1.0, exponent)
