@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -67,6 +67,9 @@ __all__ = [
 _R3 = math.sqrt(3.0) / 6.0
 _NODES = (0.5 - _R3, 0.5 + _R3)
 _COMM = math.sqrt(3.0) / 12.0
+
+#: Orders of the Magnus exponent (:func:`substep_maps`).
+MagnusOrder = Literal[4, 6]
 
 #: Smallest number of sub-steps per revolution used by default.
 MIN_SUBSTEPS_PER_REV = 512
@@ -244,10 +247,12 @@ def substep_maps(
     noise: bool = True,
     *,
     structured: bool = True,
+    order: MagnusOrder = 4,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """Magnus maps of every sub-step: arrays (J, substeps, n, n).
 
-    Fourth-order Magnus exponent with two Gauss-Legendre nodes; the noise
+    Fourth-order Magnus exponent with two Gauss-Legendre nodes (``order=4``) or
+    sixth-order with three (``order=6``, :func:`sixth_order_exponent`); the noise
     covariance from Van Loan's augmented exponential of the same order.
 
     With ``structured`` (the default) the augmented exponential is taken on its
@@ -276,6 +281,8 @@ def substep_maps(
     structured : bool
         Block-structured, balanced exponential (default) or the full augmented
         ``expm`` (the reference).
+    order : {4, 6}
+        Order of the Magnus exponent.
 
     Returns
     -------
@@ -284,6 +291,10 @@ def substep_maps(
     q : ndarray (J, substeps, n, n) or None
         Sub-step noise covariances; ``None`` when ``noise`` is false.
     """
+    if order == 6:
+        return _sixth_order_maps(system, t_start, t_stop, substeps, noise)
+    if order != 4:
+        raise ValueError(f"order = {order!r}: allowed are 4 and 6")
     h = (t_stop - t_start) / substeps
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
     n = system.n_states
@@ -332,16 +343,112 @@ def substep_maps(
     return phi, 0.5 * (q + np.swapaxes(q, -1, -2))
 
 
-def _balancing(a1: np.ndarray, a2: np.ndarray) -> np.ndarray:
+def _balancing(*samples: np.ndarray) -> np.ndarray:
     """Powers of two d_i balancing the entrywise largest |A| of the sampled matrices."""
-    n = a1.shape[-1]
-    size = np.maximum(np.abs(a1).reshape(-1, n, n).max(axis=0),
-                      np.abs(a2).reshape(-1, n, n).max(axis=0))
+    n = samples[0].shape[-1]
+    size = np.max([np.abs(a).reshape(-1, n, n).max(axis=0) for a in samples], axis=0)
     _, (scale, _) = scipy.linalg.matrix_balance(size, permute=False, separate=True)
     return scale
 
 
-def _reduced_maps(system, t_start, t_stop, substeps, noise):
+_R15 = math.sqrt(15.0) / 10.0
+#: Gauss-Legendre nodes of the sixth-order Magnus exponent.
+_NODES6 = (0.5 - _R15, 0.5, 0.5 + _R15)
+
+#: An augmented Magnus term ``[[F, G], [0, -F^T]]`` held by its blocks (F, G); G None
+#: without noise.
+_Pair = tuple[np.ndarray, "np.ndarray | None"]
+
+
+def _pair_commutator(x: _Pair, y: _Pair) -> _Pair:
+    """``[X, Y]`` of two augmented matrices ``[[F, G], [0, -F^T]]``, by their blocks.
+
+    The commutator keeps the form: its (1,1) block is ``[F_x, F_y]`` and its (1,2)
+    block ``F_x G_y - G_x F_y^T - F_y G_x + G_y F_x^T`` (symmetric when G_x, G_y are).
+    """
+    fx, gx = x
+    fy, gy = y
+    top = fx @ fy - fy @ fx
+    if gx is None or gy is None:
+        return top, None
+    t = np.swapaxes
+    return top, fx @ gy - gx @ t(fy, -1, -2) - fy @ gx + gy @ t(fx, -1, -2)
+
+
+def _pair_sum(*terms: tuple[Any, _Pair]) -> _Pair:
+    """``sum_k c_k X_k`` of augmented matrices held by their blocks."""
+    top = sum(c * x[0] for c, x in terms)
+    if any(x[1] is None for _, x in terms):
+        return top, None
+    return top, sum(c * x[1] for c, x in terms)
+
+
+def sixth_order_exponent(m1: _Pair, m2: _Pair, m3: _Pair, h: Any) -> _Pair:
+    """The sixth-order Magnus exponent from the matrix at three Gauss-Legendre nodes.
+
+    Blanes, Casas & Ros (2000), "Improved high order integrators based on the
+    Magnus expansion", BIT 40, 434-450, and Blanes, Casas, Oteo & Ros (2009),
+    Phys. Rep. 470, the sixth-order scheme on three Gauss-Legendre nodes: with
+    ``M_i = M(t + c_i h)``, ``c = 1/2 - sqrt(15)/10, 1/2, 1/2 + sqrt(15)/10``,
+
+        a1 = h M2,  a2 = sqrt(15) h / 3 (M3 - M1),  a3 = 10 h / 3 (M3 - 2 M2 + M1),
+        C1 = [a1, a2],  C2 = -[a1, 2 a3 + C1] / 60,
+        Omega = a1 + a3 / 12 + [-20 a1 - a3 + C1, a2 + C2] / 240.
+
+    Applied to Van Loan's augmented matrix ``[[A, B B^T], [0, -A^T]]`` on its
+    blocks (:func:`_pair_commutator`: the form is closed under commutators, so
+    Van Loan's extraction holds for the sixth-order exponent too).
+
+    Parameters
+    ----------
+    m1, m2, m3 : tuple of ndarray
+        (F, G) blocks at the three nodes (G None without noise), (..., n, n).
+    h : float or ndarray broadcasting to (..., 1, 1)
+        Step.
+
+    Returns
+    -------
+    tuple of ndarray
+        The exponent's (F, G) blocks.
+    """
+    root = math.sqrt(15.0) / 3.0
+    a1 = _pair_sum((h, m2))
+    a2 = _pair_sum((root * h, m3), (-root * h, m1))
+    a3 = _pair_sum((10.0 / 3.0 * h, m3), (-20.0 / 3.0 * h, m2), (10.0 / 3.0 * h, m1))
+    c1 = _pair_commutator(a1, a2)
+    c2 = _pair_sum((-1.0 / 60.0, _pair_commutator(a1, _pair_sum((2.0, a3), (1.0, c1)))))
+    late = _pair_commutator(_pair_sum((-20.0, a1), (-1.0, a3), (1.0, c1)),
+                            _pair_sum((1.0, a2), (1.0, c2)))
+    return _pair_sum((1.0, a1), (1.0 / 12.0, a3), (1.0 / 240.0, late))
+
+
+def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, substeps: int,
+                      noise: bool) -> tuple[np.ndarray, np.ndarray | None]:
+    """:func:`substep_maps` with the sixth-order exponent (balanced, block Van Loan)."""
+    h = (t_stop - t_start) / substeps
+    base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
+    n = system.n_states
+    samples = []
+    for node in _NODES6:
+        a, b, _, _ = system.matrices(base + node * h[:, None])
+        samples.append((a.reshape(*base.shape, n, n), b.reshape(*base.shape, n, -1)))
+    scale = _balancing(*(a for a, _ in samples))
+    pairs = []
+    for a, b in samples:
+        b = b / scale[:, None]
+        pairs.append((a / scale[:, None] * scale,
+                      b @ np.swapaxes(b, -1, -2) if noise else None))
+    top_left, top_right = sixth_order_exponent(*pairs, h[:, None, None, None])
+    if not noise:
+        return scale[:, None] * expm_batched(top_left) / scale, None
+    phi, corner = van_loan_expm(top_left, 0.5 * (top_right + np.swapaxes(top_right, -1, -2)))
+    phi = phi * scale[:, None] / scale
+    corner = corner * scale[:, None] * scale
+    q = corner @ np.swapaxes(phi, -1, -2)
+    return phi, 0.5 * (q + np.swapaxes(q, -1, -2))
+
+
+def _reduced_maps(system, t_start, t_stop, substeps, noise, order: MagnusOrder = 4):
     """Sub-step maps composed over each interval, chunked to bound memory."""
     n = system.n_states
     # keep each batch's work arrays near 32 MB: the block route of substep_maps holds
@@ -352,7 +459,7 @@ def _reduced_maps(system, t_start, t_stop, substeps, noise):
     phis, qs = [], []
     for lo in range(0, t_start.size, chunk):
         sl = slice(lo, lo + chunk)
-        phi, q = substep_maps(system, t_start[sl], t_stop[sl], substeps, noise)
+        phi, q = substep_maps(system, t_start[sl], t_stop[sl], substeps, noise, order=order)
         if noise:
             phi, q = reduce_sequence(phi, q)
         else:
@@ -420,14 +527,14 @@ def _segments(system: Any, t_start: np.ndarray, t_stop: np.ndarray
     return seg_lo, seg_hi, offsets
 
 
-def _segment_maps(system, seg_lo, seg_hi, counts, noise):
+def _segment_maps(system, seg_lo, seg_hi, counts, noise, order: MagnusOrder = 4):
     """Maps of each segment with its own number of equal sub-steps (grouped by count)."""
     n = system.n_states
     phi = np.empty((seg_lo.size, n, n))
     q = np.empty((seg_lo.size, n, n)) if noise else None
     for count in np.unique(counts):
         group = np.flatnonzero(counts == count)
-        p, w = _reduced_maps(system, seg_lo[group], seg_hi[group], int(count), noise)
+        p, w = _reduced_maps(system, seg_lo[group], seg_hi[group], int(count), noise, order)
         phi[group] = p
         if noise:
             q[group] = w
@@ -466,6 +573,7 @@ def interval_maps(
     noise: bool = True,
     *,
     max_substeps: int | None = None,
+    order: MagnusOrder = 4,
 ) -> IntervalMaps:
     """``Phi(t_stop, t_start)`` and ``Q(t_stop, t_start)`` for each interval, (J, n, n).
 
@@ -481,15 +589,22 @@ def interval_maps(
     Each segment is integrated with ``2 c`` and with ``c`` equal Magnus sub-steps
     (``c`` in proportion to its share of the interval, at least 1) and the
     interval's two composed maps are Richardson-extrapolated,
-    ``(16 X_fine - X_coarse) / 15`` (sixth order). The a-posteriori estimate of the
-    unextrapolated error of interval j, ``max |X_fine - X_coarse| / 15`` relative
-    to the largest entry of all intervals' ``X_fine`` (for Phi and for Q), must be
-    below ``REFINE_RTOL = 1e-9``; the sub-steps of the intervals above it are
-    doubled, and only theirs, until it is met (so the largest estimate over the
+    ``(2^p X_fine - X_coarse) / (2^p - 1)`` for the Magnus order p (``order``; p = 4:
+    ``(16 X_fine - X_coarse) / 15``, sixth order). The a-posteriori estimate of the
+    unextrapolated error of interval j, ``max |X_fine - X_coarse| / (2^p - 1)``
+    relative to the largest entry of all intervals' ``X_fine`` (for Phi and for Q),
+    must be below ``REFINE_RTOL = 1e-9``; the sub-steps of the intervals above it,
+    and only theirs, are raised until it is met (so the largest estimate over the
     intervals, the criterion of the former global refinement, is met too, at the
-    cost of the intervals that need it). The extrapolated result is far more
-    accurate (measured: monodromy of the flapping system 6e-15, of Mathieu's
-    equation on a transition curve 2e-14 at 512 sub-steps per revolution). A
+    cost of the intervals that need it): to the count at which the estimate,
+    falling as h^p, should meet it (:func:`_predicted_substeps`, 1.25 to 8 times
+    the present count, with a margin of 1.2), by doubling (the fine maps become
+    the coarse ones) where that is at least 3/4 of the prediction's cost, else
+    afresh (the counts were doubled only before: the run-down's intervals went
+    through 8, 16, 32 and 64 where the estimate asked for about 40). The
+    extrapolated result is far more accurate (measured: monodromy of the flapping
+    system 6e-15, of Mathieu's equation on a transition curve 2e-14 at 512
+    sub-steps per revolution). A
     constant system (exact at any step) is integrated in one step.
 
     Parameters
@@ -507,6 +622,9 @@ def interval_maps(
         Most sub-steps per interval the refinement may reach; default
         ``MAX_SUBSTEPS_PER_REV`` per revolution of the longest interval (time is
         azimuth). A time-varying system in physical time gives its own.
+    order : {4, 6}
+        Order of the Magnus exponent (:func:`substep_maps`): 4 (the periodic core's)
+        or 6 (the time-varying step maps', fewer sub-steps for the same estimate).
 
     Returns
     -------
@@ -517,6 +635,8 @@ def interval_maps(
     """
     t_start = np.asarray(t_start, dtype=float).reshape(-1)
     t_stop = np.asarray(t_stop, dtype=float).reshape(-1)
+    if order not in (4, 6):
+        raise ValueError(f"order = {order!r}: allowed are 4 and 6")
     if system.is_constant:
         phi, q = _reduced_maps(system, t_start, t_stop, 1, noise)
         return IntervalMaps(phi, q, 1, 0.0)
@@ -528,37 +648,34 @@ def interval_maps(
     owner = np.repeat(np.arange(t_start.size), np.diff(offsets))
     span = np.abs(t_stop - t_start)[owner]
     share = np.divide(np.abs(seg_hi - seg_lo), span, out=np.ones(owner.size), where=span > 0)
-    coarse_steps = np.maximum(1, np.ceil(0.5 * substeps * share - 1e-9)).astype(int)
-    coarse = _interval_products(*_segment_maps(system, seg_lo, seg_hi, coarse_steps, noise),
-                                offsets)
-    fine = _interval_products(*_segment_maps(system, seg_lo, seg_hi, 2 * coarse_steps, noise),
-                              offsets)
-    coarse = [coarse[0], coarse[1]]
-    fine = [fine[0], fine[1]]
+    steps = _Steps(system, seg_lo, seg_hi, offsets, share, noise, order)
+    coarse_steps = steps.coarse_counts(np.full(t_start.size, substeps), np.arange(t_start.size))
+    coarse = steps.maps(np.arange(t_start.size), coarse_steps)
+    fine = steps.maps(np.arange(t_start.size), 2 * coarse_steps)
+    gain = 2.0**order - 1.0
     while True:
-        scale_phi = float(np.abs(fine[0]).max())
-        scale_q = float(np.abs(fine[1]).max()) if noise else 0.0
-        estimate = _change(fine[0], coarse[0], scale_phi)
-        if noise:
-            estimate = np.maximum(estimate, _change(fine[1], coarse[1], scale_q))
-        estimate = estimate / 15.0
+        estimate = _estimate(fine, coarse, noise) / gain
         used = np.add.reduceat(2 * coarse_steps, offsets[:-1])
-        refine = np.flatnonzero((estimate > REFINE_RTOL) & (2 * used <= cap))
+        refine = np.flatnonzero(estimate > REFINE_RTOL)
+        wanted = _predicted_substeps(used[refine], estimate[refine], order, cap)
+        refine, wanted = refine[wanted > used[refine]], wanted[wanted > used[refine]]
         if refine.size == 0:
             break
-        # the refined intervals' fine maps become their coarse ones (c doubles)
-        coarse[0][refine] = fine[0][refine]
-        if noise:
-            coarse[1][refine] = fine[1][refine]
-        segs = np.concatenate([np.arange(offsets[j], offsets[j + 1]) for j in refine])
+        # twice the sub-steps keeps the fine maps as the new coarse ones (cost 2 used);
+        # else both are made afresh at the predicted count (cost 1.5 wanted)
+        double = (3 * wanted >= 4 * used[refine]) & (2 * used[refine] <= cap)
+        reuse, fresh = refine[double], refine[~double]
+        segs = steps.segments_of(reuse)
         coarse_steps[segs] *= 2
-        sub_offsets = np.concatenate([[0], np.cumsum(np.diff(offsets)[refine])])
-        phi, q = _interval_products(
-            *_segment_maps(system, seg_lo[segs], seg_hi[segs], 2 * coarse_steps[segs], noise),
-            sub_offsets)
-        fine[0][refine] = phi
-        if noise:
-            fine[1][refine] = q
+        for x, y in zip(coarse, fine, strict=True):
+            if x is not None:
+                x[reuse] = y[reuse]
+        _assign(fine, reuse, steps.maps(reuse, 2 * coarse_steps[segs]))
+        if fresh.size:
+            segs = steps.segments_of(fresh)
+            coarse_steps[segs] = steps.coarse_counts(wanted[~double], fresh)
+            _assign(coarse, fresh, steps.maps(fresh, coarse_steps[segs]))
+            _assign(fine, fresh, steps.maps(fresh, 2 * coarse_steps[segs]))
     worst = float(estimate.max()) if estimate.size else 0.0
     most = int(used.max()) if used.size else substeps
     if worst > REFINE_RTOL:
@@ -569,6 +686,76 @@ def interval_maps(
             RotorRandomWarning,
             stacklevel=3,
         )
-    phi = (16.0 * fine[0] - coarse[0]) / 15.0
-    q = (16.0 * fine[1] - coarse[1]) / 15.0 if noise else None
+    phi = ((gain + 1.0) * fine[0] - coarse[0]) / gain
+    q = ((gain + 1.0) * fine[1] - coarse[1]) / gain if noise else None
     return IntervalMaps(phi, q, most, worst)
+
+
+#: Margin on the sub-steps predicted from the error estimate (the estimate falls as
+#: h^order only asymptotically).
+PREDICTION_MARGIN = 1.2
+#: Largest growth of an interval's sub-steps in one refinement pass.
+MAX_GROWTH = 8.0
+
+
+def _predicted_substeps(used: np.ndarray, estimate: np.ndarray, order: int, cap: int
+                        ) -> np.ndarray:
+    """Fine sub-steps per interval that should meet REFINE_RTOL, from the estimate's h^order.
+
+    The estimate of the unextrapolated error falls as ``(used / wanted)^order``
+    (Gauss-Legendre Magnus of that order), so ``wanted = used (estimate /
+    REFINE_RTOL)^(1/order)``, with :data:`PREDICTION_MARGIN`, at least 5/4 and at
+    most :data:`MAX_GROWTH` times ``used``, even, at most ``cap``.
+    """
+    growth = PREDICTION_MARGIN * (estimate / REFINE_RTOL) ** (1.0 / order)
+    wanted = np.ceil(used * np.clip(growth, 1.25, MAX_GROWTH)).astype(int)
+    return np.minimum(wanted + wanted % 2, max(2, cap - cap % 2))
+
+
+def _estimate(fine: list, coarse: list, noise: bool) -> np.ndarray:
+    """max |fine - coarse| per interval relative to the largest entry of all fine maps."""
+    estimate = _change(fine[0], coarse[0], float(np.abs(fine[0]).max()))
+    if noise:
+        estimate = np.maximum(estimate, _change(fine[1], coarse[1], float(np.abs(fine[1]).max())))
+    return estimate
+
+
+def _assign(target: list, rows: np.ndarray, maps: tuple) -> None:
+    """Write the maps (phi, q) of the intervals ``rows`` into ``target`` (q None: skipped)."""
+    for x, y in zip(target, maps, strict=True):
+        if x is not None:
+            x[rows] = y
+
+
+class _Steps:
+    """The segments of :func:`interval_maps` and their maps at given sub-step counts."""
+
+    def __init__(self, system: Any, seg_lo: np.ndarray, seg_hi: np.ndarray,
+                 offsets: np.ndarray, share: np.ndarray, noise: bool, order: MagnusOrder
+                 ) -> None:
+        self.system, self.seg_lo, self.seg_hi = system, seg_lo, seg_hi
+        self.offsets, self.share, self.noise, self.order = offsets, share, noise, order
+
+    def segments_of(self, intervals: np.ndarray) -> np.ndarray:
+        """Indices of the segments of the given intervals, in order."""
+        if intervals.size == 0:
+            return np.zeros(0, dtype=int)
+        return np.concatenate([np.arange(self.offsets[j], self.offsets[j + 1])
+                               for j in intervals])
+
+    def coarse_counts(self, fine: np.ndarray, intervals: np.ndarray) -> np.ndarray:
+        """Coarse sub-steps of each segment: half the interval's ``fine``, by its share."""
+        segs = self.segments_of(intervals)
+        counts = np.repeat(fine, np.diff(self.offsets)[intervals])
+        return np.maximum(1, np.ceil(0.5 * counts * self.share[segs] - 1e-9)).astype(int)
+
+    def maps(self, intervals: np.ndarray, counts: np.ndarray) -> list:
+        """[phi, q] of the intervals from their segments at ``counts`` sub-steps each."""
+        segs = self.segments_of(intervals)
+        if segs.size == 0:
+            n = self.system.n_states
+            return [np.zeros((0, n, n)), np.zeros((0, n, n)) if self.noise else None]
+        sub_offsets = np.concatenate([[0], np.cumsum(np.diff(self.offsets)[intervals])])
+        return list(_interval_products(
+            *_segment_maps(self.system, self.seg_lo[segs], self.seg_hi[segs], counts,
+                           self.noise, self.order), sub_offsets))

@@ -15,7 +15,7 @@ whose exact solution over an interval [t_k, t_k+1] is
     Q_k = int Phi(t_k+1, s) B(s) B(s)^T Phi(t_k+1, s)^T ds,
 
 with the transition ``Phi_k`` and the noise covariance ``Q_k`` of the interval
-from the package's one primitive for them, the fourth-order Magnus / Van Loan
+from the package's one primitive for them, the sixth-order Magnus / Van Loan
 integrator with step doubling and Richardson extrapolation
 (:func:`rotorrandom.periodic.propagation.interval_maps`, a-posteriori relative
 error estimate <= 1e-9 per interval). So the covariance is exact to that
@@ -51,6 +51,13 @@ __all__ = [
 
 #: Starting number of Magnus sub-steps per reporting interval (doubled as needed).
 START_SUBSTEPS = 8
+#: Order of the Magnus exponent of the step maps (:func:`~rotorrandom.periodic.
+#: propagation.sixth_order_exponent`; the periodic core keeps 4).
+MAGNUS_ORDER = 6
+#: The starting sub-steps make h rho(A) <= 1 / START_STEP_FACTOR on the fine maps (2: the
+#: run-down's 6-mode blade meets the estimate there at its first pass in 83 % of the
+#: intervals; at 1, 19 %, and the first pass was mostly lost).
+START_STEP_FACTOR = 2.0
 #: Most sub-steps per reporting interval the refinement may reach.
 MAX_SUBSTEPS = 1 << 14
 #: Most times at which the spectral radius of A is sampled for the starting step (it
@@ -236,7 +243,7 @@ def step_maps(system: TimeVaryingSystem, times: Any, *, substeps: int = START_SU
         Strictly increasing times.
     substeps : int
         Starting Magnus sub-steps per interval; the start is raised to
-        ``h rho(A) <= 1`` (rho the largest eigenvalue modulus over a sample of the
+        ``h rho(A) <= 1/2`` (rho the largest eigenvalue modulus over a sample of the
         span: the row-sum norm of a second-order system in first-order form is its
         squared frequency, and overshot the step by orders), and refined until the
         a-posteriori
@@ -254,9 +261,10 @@ def step_maps(system: TimeVaryingSystem, times: Any, *, substeps: int = START_SU
     a, _, _, _ = system.matrices(np.linspace(t[0], t[-1], min(16 * t.size, SPECTRUM_SAMPLES)))
     bound = float(np.abs(np.linalg.eigvals(a)).max())
     longest = float(np.diff(t).max())
-    start = max(substeps, int(2 ** np.ceil(np.log2(max(longest * bound, 1.0)))))
+    start = max(substeps, int(2 ** np.ceil(np.log2(max(START_STEP_FACTOR * longest * bound,
+                                                          1.0)))))
     return interval_maps(system, t[:-1], t[1:], min(start, MAX_SUBSTEPS), noise=True,
-                         max_substeps=MAX_SUBSTEPS)
+                         max_substeps=MAX_SUBSTEPS, order=MAGNUS_ORDER)
 
 
 def periodic_covariance_at(system: TimeVaryingSystem, start: float, period: float, *,
