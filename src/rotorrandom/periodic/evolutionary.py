@@ -69,32 +69,95 @@ def _step_grid(system: TimeVaryingSystem, now: float, target: float, h: float) -
     return np.concatenate([*parts, [target]])
 
 
+def _polynomial_product(p: list[np.ndarray], q: list[np.ndarray]) -> list[np.ndarray]:
+    """Product of two polynomials in a scalar s with (batched) matrix coefficients, in order."""
+    shape = np.broadcast_shapes(p[0].shape, q[0].shape)
+    out = [np.zeros(shape) for _ in range(len(p) + len(q) - 1)]
+    for i, x in enumerate(p):
+        for j, y in enumerate(q):
+            out[i + j] = out[i + j] + x @ y
+    return out
+
+
+def _plus_identity(p: list[np.ndarray], factor: np.ndarray) -> list[np.ndarray]:
+    """``I + factor P(s)`` for a batched factor (steps, 1, 1)."""
+    out = [factor * x for x in p]
+    out[0] = out[0] + np.eye(p[0].shape[-1])
+    return out
+
+
+def rk4_step_polynomials(a: np.ndarray, b: np.ndarray, dts: np.ndarray) -> np.ndarray:
+    """The classical Runge-Kutta step of ``G' = (A(t) + s I) G + B(t)`` as a polynomial in s.
+
+    For the linear ODE the step is affine, ``G_next = T(s) G + r(s)``; with the
+    augmented state ``[G; 1]`` and ``L_k(s) = [[A_k, b_k], [0, 0]] + s diag(I, 0)`` at
+    the stages k = 0, 1/2, 1, the stages of the classical scheme (e.g. Hairer,
+    Norsett & Wanner, *Solving Ordinary Differential Equations I*, Table 1.2 of
+    Sec. II.1) are the operators ``K1 = L_0``, ``K2 = L_m (I + h/2 K1)``,
+    ``K3 = L_m (I + h/2 K2)``, ``K4 = L_1 (I + h K3)``, and the step is
+    ``I + h/6 (K1 + 2 K2 + 2 K3 + K4)``, a polynomial of degree 4 in the scalar s
+    (which commutes with every coefficient). Evaluated at ``s = -i w`` it is the
+    same RK4 step as stage by stage, to rounding, for every frequency at once.
+
+    Parameters
+    ----------
+    a : ndarray (steps, 3, n, n)
+        A at each step's start, midpoint and end.
+    b : ndarray (steps, 3, n)
+        B there (one input).
+    dts : ndarray (steps,)
+        Step lengths.
+
+    Returns
+    -------
+    ndarray (steps, 5, n + 1, n + 1)
+        Coefficients of s^0..s^4 of the augmented step ``[[T, r], [0, 1]]``.
+    """
+    steps, _, n, _ = a.shape
+    aug = np.zeros((steps, 3, n + 1, n + 1))
+    aug[:, :, :n, :n] = a
+    aug[:, :, :n, n] = b
+    shift = np.diag(np.r_[np.ones(n), 0.0])
+    start, mid, end = ([aug[:, k], np.broadcast_to(shift, (steps, n + 1, n + 1))]
+                       for k in range(3))
+    h = dts[:, None, None]
+    k1 = start
+    k2 = _polynomial_product(mid, _plus_identity(k1, 0.5 * h))
+    k3 = _polynomial_product(mid, _plus_identity(k2, 0.5 * h))
+    k4 = _polynomial_product(end, _plus_identity(k3, h))
+    total = [np.zeros((steps, n + 1, n + 1)) for _ in range(5)]
+    for weight, k in ((1.0, k1), (2.0, k2), (2.0, k3), (1.0, k4)):
+        for p, x in enumerate(k):
+            total[p] = total[p] + weight * x
+    step = _plus_identity(total, h / 6.0)
+    return np.stack(step, axis=1)
+
+
 def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: float
          ) -> np.ndarray:
-    """G(t_k, w) for every reporting time: (nt, nw, n), RK4 from G(t0) = 0, steps <= h."""
+    """G(t_k, w) for every reporting time: (nt, nw, n), RK4 from G(t0) = 0, steps <= h.
+
+    Each step is applied to all frequencies by its polynomial in s = -i w
+    (:func:`rk4_step_polynomials`): two matrix products per step instead of the
+    stages' two dozen array operations.
+    """
     n, nw = system.n_states, w.size
     out = np.empty((t.size, nw, n), dtype=complex)
     g = np.zeros((nw, n), dtype=complex)
-    shift = -1j * w[:, None]
+    powers = (-1j * w[:, None]) ** np.arange(5)[None, :]  # (nw, 5): s^0..s^4
     now = t0
     for k, target in enumerate(t):
         ends = _step_grid(system, now, float(target), h)
         dts = np.diff(ends)
         stages = ends[:-1, None] + dts[:, None] * np.array([0.0, 0.5, 1.0])
         a, b, _, _ = system.matrices(stages.reshape(-1))
-        a = a.reshape(dts.size, 3, n, n)
-        b = b.reshape(dts.size, 3, n)
-        for j, dt in enumerate(dts):  # the time recursion; frequencies are batched
-            a0, am, a1 = a[j]
-            b0, bm, b1 = b[j]
-            k1 = g @ a0.T + shift * g + b0
-            g2 = g + 0.5 * dt * k1
-            k2 = g2 @ am.T + shift * g2 + bm
-            g3 = g + 0.5 * dt * k2
-            k3 = g3 @ am.T + shift * g3 + bm
-            g4 = g + dt * k3
-            k4 = g4 @ a1.T + shift * g4 + b1
-            g = g + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        poly = rk4_step_polynomials(a.reshape(dts.size, 3, n, n), b.reshape(dts.size, 3, n),
+                                    dts)
+        transition = poly[:, :, :n, :n].reshape(dts.size, 5, n * n)
+        forcing = poly[:, :, :n, n]
+        for j in range(dts.size):  # the time recursion; frequencies are batched
+            step = (powers @ transition[j]).reshape(nw, n, n)
+            g = np.einsum("wij,wj->wi", step, g) + powers @ forcing[j]
         out[k] = g
         now = float(target)
     return out
