@@ -121,10 +121,12 @@ def blade_manoeuvre_system(
         psi = schedule.azimuth(t)
         ut = omega[:, None] * x[None, :] + (speed * np.sin(psi))[:, None]
         weight = q[None, :] * (np.abs(ut) if reverse_flow else ut)  # (nt, m)
-        damping = np.einsum("im,tm,mj->tij", minv, weight, phi)
-        aero_k = np.einsum("im,tm,mj->tij", minv, weight * (speed * np.cos(psi))[:, None],
-                           slope_phi)
-        force = np.einsum("im,tm->ti", minv, weight)  # modal force per unit w
+        # Phi^T diag(w) X as one stacked product (an einsum over three operands was
+        # 10 % of the run-down's step maps)
+        damping = (minv[None] * weight[:, None, :]) @ phi
+        aero_k = (minv[None] * (weight * (speed * np.cos(psi))[:, None])[:, None, :]) \
+            @ slope_phi
+        force = weight @ minv.T  # modal force per unit w
         a = np.zeros((t.size, n, n))
         a[:, :count, count:2 * count] = np.eye(count)
         a[:, count:2 * count, :count] = -(ke[None] + omega[:, None, None] ** 2 * kc[None]

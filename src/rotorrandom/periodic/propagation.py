@@ -364,23 +364,33 @@ def _pair_commutator(x: _Pair, y: _Pair) -> _Pair:
     """``[X, Y]`` of two augmented matrices ``[[F, G], [0, -F^T]]``, by their blocks.
 
     The commutator keeps the form: its (1,1) block is ``[F_x, F_y]`` and its (1,2)
-    block ``F_x G_y - G_x F_y^T - F_y G_x + G_y F_x^T`` (symmetric when G_x, G_y are).
+    block ``F_x G_y - G_x F_y^T - F_y G_x + G_y F_x^T``, which for symmetric G_x,
+    G_y (every term here: sums of B B^T and of such commutators) is ``W + W^T``
+    with ``W = F_x G_y - F_y G_x``: four n x n products instead of six.
     """
     fx, gx = x
     fy, gy = y
-    top = fx @ fy - fy @ fx
+    top = fx @ fy
+    top -= fy @ fx
     if gx is None or gy is None:
         return top, None
-    t = np.swapaxes
-    return top, fx @ gy - gx @ t(fy, -1, -2) - fy @ gx + gy @ t(fx, -1, -2)
+    half = fx @ gy
+    half -= fy @ gx
+    return top, half + np.swapaxes(half, -1, -2)
 
 
 def _pair_sum(*terms: tuple[Any, _Pair]) -> _Pair:
-    """``sum_k c_k X_k`` of augmented matrices held by their blocks."""
-    top = sum(c * x[0] for c, x in terms)
+    """``sum_k c_k X_k`` of augmented matrices held by their blocks (new arrays)."""
+    (lead, first), *rest = terms
+    top = lead * first[0]
+    for c, x in rest:
+        top += c * x[0]
     if any(x[1] is None for _, x in terms):
         return top, None
-    return top, sum(c * x[1] for c, x in terms)
+    corner = lead * first[1]
+    for c, x in rest:
+        corner += c * x[1]
+    return top, corner
 
 
 def sixth_order_exponent(m1: _Pair, m2: _Pair, m3: _Pair, h: Any) -> _Pair:
@@ -428,11 +438,12 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
     h = (t_stop - t_start) / substeps
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
     n = system.n_states
-    samples = []
-    for node in _NODES6:
-        a, b, _, _ = system.matrices(base + node * h[:, None])
-        samples.append((a.reshape(*base.shape, n, n), b.reshape(*base.shape, n, -1)))
-    scale = _balancing(*(a for a, _ in samples))
+    nodes = base[None] + np.asarray(_NODES6)[:, None, None] * h[None, :, None]
+    a_all, b_all, _, _ = system.matrices(nodes)  # one evaluation for the three nodes
+    a_all = a_all.reshape(3, *base.shape, n, n)
+    b_all = b_all.reshape(3, *base.shape, n, -1)
+    samples = list(zip(a_all, b_all, strict=True))
+    scale = _balancing(a_all)
     pairs = []
     for a, b in samples:
         b = b / scale[:, None]
