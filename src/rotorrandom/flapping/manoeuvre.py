@@ -45,6 +45,7 @@ from rotorrandom.errors import InputError
 from rotorrandom.flapping.equation import ADVANCE_RATIO, LOCK_NUMBER, check_theory
 from rotorrandom.flapping.strip_theory import centrifugal_stiffness, strip_integrals
 from rotorrandom.options import FlappingTheory
+from rotorrandom.periodic.propagation import IntervalMaps
 from rotorrandom.periodic.time_varying import (
     TimeVaryingSystem,
     check_times,
@@ -61,6 +62,7 @@ __all__ = [
     "Schedule",
     "flapping_manoeuvre",
     "frozen_covariance",
+    "manoeuvre_grid",
     "manoeuvre_system",
     "shaping_filter_in_time",
 ]
@@ -589,6 +591,30 @@ def _refined(times: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     return fine, pick
 
 
+def manoeuvre_grid(schedule: Schedule, times: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The grid on which :func:`flapping_manoeuvre` propagates, and where ``times`` are on it.
+
+    Each interval of ``times`` cut into equal parts of at most 1 / :data:`SAMPLES_PER_REV`
+    revolution at the schedule's fastest rotor speed.
+
+    Parameters
+    ----------
+    schedule : Schedule
+        Omega(t), V(t).
+    times : array_like
+        Reporting times [s], strictly increasing.
+
+    Returns
+    -------
+    fine : ndarray
+        The grid.
+    pick : ndarray of int
+        Indices of ``times`` in ``fine``.
+    """
+    t = check_times(times)
+    return _refined(t, 2 * np.pi / (SAMPLES_PER_REV * float(schedule.rotor_speed.max())))
+
+
 def flapping_manoeuvre(
     schedule: Schedule,
     lock_number: float,
@@ -597,6 +623,7 @@ def flapping_manoeuvre(
     *,
     levels: Any = (0.0,),
     flap: FlapTheory = REPORT,
+    maps: IntervalMaps | None = None,
 ) -> xr.Dataset:
     """Exact variance history of flapping through a manoeuvre and its crossing rates.
 
@@ -626,6 +653,11 @@ def flapping_manoeuvre(
         Flapping levels [rad] for the crossing rates.
     flap : FlapTheory
         The flapping equation (default eq. 3.1.1).
+    maps : IntervalMaps, optional
+        The step maps (:func:`~rotorrandom.periodic.time_varying.step_maps`) of
+        ``manoeuvre_system(schedule, lock_number, gust_spectrum, flap)`` on
+        ``manoeuvre_grid(schedule, times)[0]``, if already made (a Monte Carlo of the
+        same manoeuvre steps with them).
 
     Returns
     -------
@@ -645,9 +677,9 @@ def flapping_manoeuvre(
     # revolution at the fastest rotor speed (the variance and the crossing rate vary
     # over the revolution; the integral of the rate needs them resolved), reported at
     # the given times, which are points of that grid
-    fine, pick = _refined(t, 2 * np.pi / (SAMPLES_PER_REV * float(schedule.rotor_speed.max())))
+    fine, pick = manoeuvre_grid(schedule, t)
     p0 = frozen_covariance(schedule, lock_number, gust_spectrum, float(t[0]), flap)
-    cov = propagate_covariance(system, p0, fine)
+    cov = propagate_covariance(system, p0, fine, maps=maps)
     out = cov["output_covariance"].values
     rate_fine = correlated_upcrossing_rate(level[:, None], out[None, :, 0, 0],
                                            out[None, :, 1, 1], out[None, :, 0, 1])

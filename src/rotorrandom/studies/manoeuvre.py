@@ -35,9 +35,11 @@ from rotorrandom.estimation.evolutionary import (
 )
 from rotorrandom.flapping.manoeuvre import (
     REPORT,
+    SAMPLES_PER_REV,
     FlapTheory,
     flapping_manoeuvre,
     frozen_covariance,
+    manoeuvre_grid,
     manoeuvre_system,
 )
 from rotorrandom.periodic.evolutionary import evolutionary_spectrum
@@ -58,8 +60,9 @@ SPECTRUM_FREQUENCIES = 301
 SPECTRUM_PER_REV = 3.0
 #: Default reporting times per revolution at the fastest rotor speed.
 REPORT_SAMPLES_PER_REV = 16
-#: Samples per revolution (at the fastest rotor speed) of the Monte Carlo records.
-MC_SAMPLES_PER_REV = 32
+#: Samples per revolution (at the fastest rotor speed) of the Monte Carlo records: the
+#: exact history's grid, so that both step with one set of maps.
+MC_SAMPLES_PER_REV = SAMPLES_PER_REV
 #: Frame of the short-time Fourier estimate [revolutions at the start speed], and its
 #: frequencies (to SPECTRUM_PER_REV times the fastest rotor speed).
 ESTIMATE_FRAME_REVS = 8.0
@@ -229,7 +232,13 @@ def manoeuvre_study(case: str | os.PathLike[str] | BladeCaseFile,
     # the zero level always (the Monte Carlo counts zero up-crossings)
     levels = np.union1d(np.asarray(plan.levels, dtype=float), [0.0])
     mark(f"exact variance history ({times.size} times)")
-    exact = flapping_manoeuvre(schedule, gamma, gust, times, levels=levels, flap=flap)
+    # the step maps on the exact history's grid, made once: the Monte Carlo below steps
+    # with them too (they were made twice, 0.5 s of the run-down)
+    system = manoeuvre_system(schedule, gamma, gust, flap)
+    fine, pick = manoeuvre_grid(schedule, times)
+    maps = step_maps(system, fine)
+    exact = flapping_manoeuvre(schedule, gamma, gust, times, levels=levels, flap=flap,
+                               maps=maps)
 
     frozen_times = np.linspace(schedule.start, schedule.stop, plan.locally_stationary_points)
     done = mark("locally stationary comparison", total=frozen_times.size, unit="frozen times")
@@ -283,22 +292,18 @@ def manoeuvre_study(case: str | os.PathLike[str] | BladeCaseFile,
     if count:
         if count < 2:
             raise InputError(f"realizations = {count}: allowed is 0 (none) or >= 2")
-        system = manoeuvre_system(schedule, gamma, gust, flap)
         start = frozen_covariance(schedule, gamma, gust, schedule.start, flap)
-        # the records sampled MC_SAMPLES_PER_REV times per revolution at the fastest
-        # rotor speed (the crossing count needs it), reported at the reporting times
-        step = 2 * np.pi / (MC_SAMPLES_PER_REV * float(schedule.rotor_speed.max()))
-        per = max(1, int(np.ceil((times[1] - times[0]) / step)))
-        fine = np.linspace(schedule.start, schedule.stop, per * (times.size - 1) + 1)
-        maps = step_maps(system, fine)
+        # the records sampled on the exact history's grid, MC_SAMPLES_PER_REV times per
+        # revolution at the fastest rotor speed (the crossing count needs it), reported
+        # at the reporting times
         mark(f"Monte Carlo check ({count} realisations)")
         mc = simulate_manoeuvre(system, start, fine, realizations=count, rng=plan.seed,
                                 store_records=True, maps=maps)
         _add_estimate(ds, mc, system, start, fine, schedule, maps)
-        ds["mc_variance"] = (("time",), mc["variance"].sel(output="beta").values[::per],
+        ds["mc_variance"] = (("time",), mc["variance"].sel(output="beta").values[pick],
                              {"units": "rad2", "long_name": "Monte Carlo variance"})
         ds["mc_variance_standard_error"] = (
-            ("time",), mc["variance_standard_error"].sel(output="beta").values[::per],
+            ("time",), mc["variance_standard_error"].sel(output="beta").values[pick],
             {"units": "rad2"},
         )
         ds["mc_upcrossings"] = ((), float(mc["upcrossings"].sel(output="beta")),
