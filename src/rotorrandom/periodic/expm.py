@@ -87,10 +87,8 @@ def _pade(a: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray]:
     return u, _add_diagonal(v, b[0])
 
 
-#: Bytes of input per chunk (the work arrays of a chunk stay in cache; 8 MB against the
-#: former 2 MB: the run-down's step maps 5-10 % less CPU time, measured alternating at
-#: load 6; 32 MB 35 % more).
-_CHUNK_BYTES = 1 << 23
+#: Matrices per chunk (the work arrays of a chunk stay in cache).
+_CHUNK_BYTES = 1 << 21
 
 
 def _degree_and_squarings(norms: np.ndarray, name: str) -> tuple[int, np.ndarray]:
