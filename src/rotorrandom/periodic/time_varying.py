@@ -16,7 +16,8 @@ whose exact solution over an interval [t_k, t_k+1] is
 
 with the transition ``Phi_k`` and the noise covariance ``Q_k`` of the interval
 from the package's one primitive for them, the sixth-order Magnus / Van Loan
-integrator with step doubling and Richardson extrapolation
+integrator (:data:`MAGNUS_ORDER`) with per-interval refinement and Richardson
+extrapolation
 (:func:`rotorrandom.periodic.propagation.interval_maps`, a-posteriori relative
 error estimate <= 1e-9 per interval). So the covariance is exact to that
 tolerance at every reporting time, however fast the schedule; the reporting
