@@ -52,7 +52,7 @@ psi_j|``; otherwise :class:`DecouplingError` is raised and
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.sparse
@@ -242,6 +242,23 @@ def _series(values: np.ndarray) -> np.ndarray:
     return np.fft.fft(values, axis=0) / values.shape[0]
 
 
+def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
+    """Samples on a finer uniform grid of a series resolved on ``values``' grid (axis 0).
+
+    Trigonometric interpolation: the Fourier coefficients padded with zeros above
+    the coarse grid's Nyquist harmonic, whose own coefficient is split between +-M/2
+    (exact for a series whose energy there is below the tail test's 1e-26).
+    """
+    M = values.shape[0]
+    coeffs = _series(values)
+    fine = np.zeros((samples, *values.shape[1:]), dtype=complex)
+    half = M // 2
+    fine[:half] = coeffs[:half]
+    fine[samples - half + 1:] = coeffs[half + 1:]
+    fine[half] = fine[samples - half] = 0.5 * coeffs[half]
+    return _samples(fine)
+
+
 def _samples(coeffs: np.ndarray) -> np.ndarray:
     return np.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
 
@@ -255,6 +272,29 @@ def _tail(coeffs: np.ndarray) -> float:
     return float(energy[q > M // 4].sum()) / total if total > 0 else 0.0
 
 
+def _column_groups(
+    clusters: list[np.ndarray], col: np.ndarray, partner: np.ndarray, count: int
+) -> np.ndarray:
+    """Group label of each kept column: the kept columns one cluster's block products use.
+
+    Column j of a pass depends on column j of S alone, except through ``S D`` on a
+    cluster's block, which couples the columns of S in that cluster (kept, or the
+    conjugates of kept ones): those are iterated, and frozen, together.
+    """
+    label = np.arange(count)
+
+    def root(k: int) -> int:
+        while label[k] != k:
+            k = label[k]
+        return k
+
+    for c in clusters:
+        members = [int(col[k]) if col[k] >= 0 else int(col[partner[k]]) for k in c]
+        for k in members[1:]:
+            label[root(k)] = root(members[0])
+    return np.array([root(k) for k in range(count)])
+
+
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
     partner: np.ndarray,
@@ -265,54 +305,47 @@ def _fixed_point(
     ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic. A is
     real, so with ``partner`` the conjugate of each mode ``S_{i' j'} = conj(S_ij)``:
     only one column of each conjugate pair is computed (one batched n x n/2
-    product and two FFTs a pass). It contracts linearly (about 0.25 a pass on the
+    product and two FFTs a pass). It contracts linearly (about 0.3 a pass on the
     packaged blade, whose clusters are joined above a first-order coupling of 0.05).
+    A column of S is updated from itself and its cluster's columns alone, so a group
+    of columns (:func:`_column_groups`) whose change is below the tolerance is
+    frozen and the passes go on with the rest (a Jacobi iteration stopped per
+    independent block): on the blade the fast modes' columns converge in 4-6
+    passes, the mid modes' (near-resonant with the low cluster at harmonics 8-11)
+    in 25, and a pass costs the columns still moving (35-50 % of the work of
+    iterating all columns to the last pass).
     """
     M, n = f_t.shape[:2]
     kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
     col = np.full(n, -1)
     col[kept] = np.arange(kept.size)
     q = np.fft.fftfreq(M, 1.0 / M)
-    off_k = off[:, kept]
     divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
-    live = off_k[None] & (np.abs(divisor) >= _RESONANT)
+    # zero on the clusters' diagonal blocks: the division also takes the off-block part
+    live = off[:, kept][None] & (np.abs(divisor) >= _RESONANT)
     inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
-    rows, cols = np.nonzero(~off_k)  # the diagonal blocks' entries (kept columns)
     blocks = [c for c in clusters if c.size > 1]
-    f_k = np.ascontiguousarray(f_t[:, :, kept])
-
-    def column(x: np.ndarray, k: int) -> np.ndarray:
-        """Column k of the full matrix from the kept columns x (M, n, kept)."""
-        return x[:, :, col[k]] if col[k] >= 0 else np.conj(x[:, partner, col[partner[k]]])
-
+    group = _column_groups(clusters, col, partner, kept.size)
     s = np.zeros((M, n, kept.size), dtype=complex)
+    active = np.arange(kept.size)
+    work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
     change = scale = best = last = np.inf
+    frozen_scale = 1.0
     slow = 0
     for passes in range(1, MAX_PASSES + 1):
-        g = f_t @ s
-        g += f_k  # F (I + S), kept columns
-        d = g[:, kept, np.arange(kept.size)]  # its diagonal at the kept columns
-        products = []
-        for c in blocks:  # S D on a block's kept columns: all of the block's columns of S
-            mine = c[col[c] >= 0]
-            if mine.size == 0:  # the conjugate of a block whose kept columns are done
-                continue
-            s_c = np.stack([column(s, k) for k in c], axis=-1)  # (M, n, |c|)
-            d_c = np.stack([column(g, k)[:, c] for k in mine], axis=-1)  # (M, |c|, mine)
-            products.append((col[mine], s_c @ d_c - s[:, :, col[mine]] * d[:, None, col[mine]]))
-        g[:, rows, cols] = 0.0  # the off-block part, less S times the diagonal blocks
-        g -= s * d[:, None, :]
-        for where, extra in products:
-            g[:, :, where] -= extra
-        new = _samples(_series(g) * inv)
-        moved = np.abs(new - s).max(axis=0)
+        new, moved = work.step()
         change = float(moved.max())
-        s = new
-        scale = max(float(np.abs(s).max()), 1.0)
-        if change <= FIXED_POINT_TOL * scale:
+        scale = max(frozen_scale, float(np.abs(new).max()))
+        done = np.ones(kept.size, dtype=bool)
+        done[active] = moved.max(axis=0) <= FIXED_POINT_TOL * scale
+        moving = np.zeros(kept.size, dtype=bool)
+        np.logical_or.at(moving, group, ~done)
+        if not moving.any():
+            s[:, :, active] = new
             full = np.empty((M, n, n), dtype=complex)
-            for k in range(n):
-                full[:, :, k] = column(s, k)
+            full[:, :, kept] = s
+            rest = np.flatnonzero(col < 0)
+            full[:, :, rest] = np.conj(s[:, partner][:, :, col[partner[rest]]])
             return full, passes
         slow = slow + 1 if change > _SLOW_RATE * last else 0
         best, last = min(best, change), change
@@ -321,11 +354,78 @@ def _fixed_point(
             # harmonic beyond K): the entry that grows most names the pair to join
             i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
                                     moved.shape)
-            raise _ResonanceError(int(i), int(kept[j]))
+            raise _ResonanceError(int(i), int(kept[active[j]]))
+        still = moving[group]
+        if still[active].all():
+            work.s = new
+            continue
+        s[:, :, active] = new
+        frozen_scale = max(frozen_scale, float(np.abs(new[:, :, ~still[active]]).max()))
+        active = np.flatnonzero(still)
+        work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
     raise DecouplingError(
         f"the slow-fast decoupling did not converge in {passes} passes (last change "
         f"{change:.2g} of {scale:.2g})"
     )
+
+
+class _ActiveColumns:
+    """The fixed-point pass of :func:`_fixed_point` on the kept columns still moving.
+
+    Holds contiguous copies of those columns of S, F and the harmonic divisors, so
+    that a pass is one batched product, two FFTs and a few elementwise operations
+    on them alone.
+    """
+
+    def __init__(self, f_t: np.ndarray, kept: np.ndarray, col: np.ndarray,
+                 partner: np.ndarray, blocks: list[np.ndarray], inv: np.ndarray,
+                 s: np.ndarray, active: np.ndarray) -> None:
+        self.f_t = f_t
+        self.f_a = f_t[:, :, kept[active]]
+        self.inv = inv[:, :, active]
+        self.s = s[:, :, active]
+        self.diagonal = (kept[active], np.arange(active.size))
+        local = np.full(kept.size, -1)
+        local[active] = np.arange(active.size)
+        self.partner = partner
+        # per active block: (where each of its modes' columns is, conjugated or not;
+        # local columns of its kept modes)
+        self.blocks = []
+        for c in blocks:
+            mine = c[col[c] >= 0]
+            if mine.size == 0 or local[col[mine[0]]] < 0:  # conjugate block, or frozen
+                continue
+            source = [(local[col[k]], False) if col[k] >= 0
+                      else (local[col[partner[k]]], True) for k in c]
+            self.blocks.append((c, source, local[col[mine]], np.flatnonzero(col[c] >= 0)))
+
+    def _columns(self, x: np.ndarray, source: list[tuple[int, bool]],
+                 rows: Any = slice(None)) -> np.ndarray:
+        """Columns of the full matrix from the active kept columns x (conjugates of kept)."""
+        out = [np.conj(x[:, self.partner, j][:, rows]) if conj else x[:, rows, j]
+               for j, conj in source]
+        return np.stack(out, axis=-1)
+
+    def step(self) -> tuple[np.ndarray, np.ndarray]:
+        """One pass: the new active columns of S and each entry's largest change."""
+        s = self.s
+        g = self.f_t @ s
+        g += self.f_a  # F (I + S)
+        d = g[:, self.diagonal[0], self.diagonal[1]]  # its diagonal at these columns
+        products = [
+            (where, self._columns(s, source) @ self._columns(g, source, c)[:, :, mine]
+             - s[:, :, where] * d[:, None, where])
+            for c, source, where, mine in self.blocks
+        ]
+        g -= s * d[:, None, :]  # less S times the diagonal blocks (their off part)
+        for where, extra in products:
+            g[:, :, where] -= extra
+        # the division by i q - lambda_i + lambda_j (zero on the diagonal blocks)
+        new = np.fft.fft(g, axis=0)
+        new *= self.inv
+        new = np.fft.ifft(new, axis=0)
+        moved = np.abs(new - s).max(axis=0)
+        return new, moved
 
 
 def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
@@ -478,7 +578,9 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     f_coeffs[K] = 0.0
     joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT)
     partner = _conjugates(lam, v)
-    M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
+    # the fixed point on its own grid (doubled until S and D are resolved), then
+    # interpolated to the grid asked for
+    M = 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length()
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
@@ -491,6 +593,8 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
         )
+    if samples > M:
+        s_t, d_t, M = _interpolated(s_t, samples), _interpolated(d_t, samples), samples
     d_c = _series(d_t)
     exponents = np.empty(n, dtype=complex)
     y = np.zeros((M, n, n), dtype=complex)
