@@ -191,26 +191,51 @@ def _components(joined: np.ndarray, lam: np.ndarray) -> list[np.ndarray]:
     return sorted(groups, key=lambda g: float(lam[g].imag.min()))
 
 
+class _Blocks(NamedTuple):
+    """The block-diagonal D(t) on the grid: its diagonal, and each cluster's block.
+
+    Parameters
+    ----------
+    diagonal : ndarray (M, n), complex
+        ``D_ii(t_k)`` (the whole of D for a one-mode cluster).
+    blocks : list of ndarray (M, m, m), complex
+        ``D_c(t_k)`` of each cluster of more than one mode, in the order of the clusters.
+    """
+
+    diagonal: np.ndarray
+    blocks: list
+
+
 def _block_diagonal(
     lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
     partner: np.ndarray,
-) -> tuple[int, np.ndarray, np.ndarray, int]:
-    """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved."""
+) -> tuple[int, np.ndarray, _Blocks, int]:
+    """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved.
+
+    ``D = Lambda + [F (I + S)]_bd`` is formed on the diagonal blocks alone (a row of
+    F times a column of S per diagonal entry), not as the full product.
+    """
     K, n = f_coeffs.shape[0] // 2, lam.size
     label = np.empty(n, dtype=int)
     for idx, c in enumerate(clusters):
         label[c] = idx
     off = label[:, None] != label[None, :]
     ks = np.arange(-K, K + 1)
+    kept = np.arange(n) <= partner  # S's other columns are conjugates: the same tail
     while True:
         f_fft = np.zeros((M, n, n), dtype=complex)
         f_fft[ks % M] = f_coeffs
         f_t = _samples(f_fft)
         s_t, passes = _fixed_point(lam, f_t, off, clusters, partner)
-        g_t = f_t + f_t @ s_t
-        d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
-        if max(_tail(_series(s_t)), _tail(_series(d_t))) <= _TAIL:
-            return M, s_t, d_t, passes
+        diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
+        diagonal += np.einsum("tii->ti", f_t)
+        blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
+                  + np.diag(lam[c]) for c in clusters if c.size > 1]
+        d = _Blocks(diagonal, blocks)
+        tail = max([_tail(_series(s_t[:, :, kept])), _tail(_series(diagonal))]
+                   + [_tail(_series(block)) for block in blocks])
+        if tail <= _TAIL:
+            return M, s_t, d, passes
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
@@ -594,22 +619,27 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
         )
     if samples > M:
-        s_t, d_t, M = _interpolated(s_t, samples), _interpolated(d_t, samples), samples
-    d_c = _series(d_t)
+        s_t, M = _interpolated(s_t, samples), samples
+        d_t = _Blocks(_interpolated(d_t.diagonal, samples),
+                      [_interpolated(block, samples) for block in d_t.blocks])
+    # Psi = V (I + S) Y with Y block diagonal: each cluster's columns of V (I + S)
+    # times its block of Y (a column scaling for a one-mode cluster)
+    psi = np.matmul(v, s_t)
+    psi += v
     exponents = np.empty(n, dtype=complex)
-    y = np.zeros((M, n, n), dtype=complex)
     substeps = 0
+    blocks = iter(d_t.blocks)
     for c in clusters:
         if c.size == 1:
             i = int(c[0])
-            exponents[i], y[:, i, i] = _scalar_modes(d_t[:, i, i])
+            exponents[i], y_i = _scalar_modes(d_t.diagonal[:, i])
+            psi[:, :, i] *= y_i[:, None]
             continue
         centre = round(float(lam[c].imag.mean()))
-        ex, yc, steps = _block_modes(d_c[:, c[:, None], c[None, :]], centre)
+        ex, yc, steps = _block_modes(_series(next(blocks)), centre)
         exponents[c] = ex
-        y[:, c[:, None], c[None, :]] = yc
+        psi[:, :, c] = psi[:, :, c] @ yc
         substeps = max(substeps, steps)
-    psi = v @ (np.eye(n) + s_t) @ y
     residual = _floquet_residual(a, psi, exponents)
     if not residual <= RESIDUAL_TOL:
         raise DecouplingError(
@@ -624,14 +654,18 @@ def _floquet_residual(a: np.ndarray, psi: np.ndarray, exponents: np.ndarray) -> 
     M = psi.shape[0]
     K = a.shape[0] // 2
     q = np.fft.fftfreq(M, 1.0 / M)
-    dpsi = _samples(_series(psi) * (1j * q)[:, None, None])
-    ks = np.arange(-K, K + 1)
-    a_fft = np.zeros((M, *a.shape[1:]), dtype=complex)
-    a_fft[ks % M] = a
-    a_t = _samples(a_fft)
-    a_psi = a_t @ psi
-    res = dpsi - a_psi + psi * exponents[None, None, :]
+    dpsi = np.fft.fft(psi, axis=0)
+    dpsi *= (1j * q)[:, None, None]
+    dpsi = np.fft.ifft(dpsi, axis=0)
+    # A(t) is real: from its harmonics 0..K by a real inverse FFT, and times Psi as a
+    # real matrix times Psi's real and imaginary parts side by side (a view)
+    half = np.zeros((M // 2 + 1, *a.shape[1:]), dtype=complex)
+    half[: K + 1] = a[K:]
+    a_t = np.fft.irfft(half, n=M, axis=0) * M
+    a_psi = (a_t @ np.ascontiguousarray(psi).view(np.float64)).view(complex)
+    dpsi -= a_psi
+    dpsi += psi * exponents[None, None, :]  # the residual
     # per column, relative to that mode's own scale |A psi_j| + |lambda_j psi_j|: the
     # fast modes' large |A| must not hide an error of the slow ones
     scale = np.abs(a_psi).max(axis=(0, 1)) + np.abs(exponents) * np.abs(psi).max(axis=(0, 1))
-    return float((np.abs(res).max(axis=(0, 1)) / scale).max())
+    return float((np.abs(dpsi).max(axis=(0, 1)) / scale).max())
