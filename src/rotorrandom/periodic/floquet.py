@@ -150,6 +150,8 @@ AGREEMENT_TOL = 1e-5
 #: Hill matrices up to this size are decomposed in full (every exponent compared);
 #: larger ones by shift-invert Arnoldi at the monodromy's dominant exponent.
 _FULL_HILL_SIZE = 600
+#: First Hill truncation of the shift-invert route (doubled until converged).
+_SHIFT_INVERT_HARMONICS = 8
 #: Largest Hill truncation the stability check doubles to.
 _MAX_HILL_HARMONICS = 256
 
@@ -196,7 +198,9 @@ def stability(system: Any, multipliers: Any = None, exponents: Any = None) -> St
     stable by rounding, and neither route alone decides).
 
     Large Hill matrices are not decomposed: the Hill eigenvalue nearest the
-    monodromy's dominant exponent is found by shift-invert Arnoldi, the exponent
+    monodromy's dominant exponent is found by shift-invert Arnoldi from a small
+    truncation N (:func:`_start_harmonics`), accepted when it agrees with its value
+    at ``N - N / 4`` (convergence in N) and with the monodromy, the exponent
     taken on the branch of its periodic mode (a mode at 100/rev has its
     harmonic-0-centred Hill copy near Im = 100, not at the principal value).
 
@@ -250,11 +254,18 @@ def stability(system: Any, multipliers: Any = None, exponents: Any = None) -> St
         else truncation.tail * float(np.abs(system.a).max()) * system.n_states
     )
     # the Hill truncation doubles until it resolves n exponents and agrees (its
-    # eigenvalues converge exponentially in N for smooth coefficients)
-    N = max(system.harmonics, 8)
+    # eigenvalues converge exponentially in N for smooth coefficients); the
+    # shift-invert route starts small and shows its own convergence: the value at N
+    # and at the smaller truncation N - N / 4 must agree to the same tolerance
+    N, full = _start_harmonics(system)
     while True:
         try:
-            rate_h, route = _hill_rate(system, dominant, N)
+            route_at = None if full else False  # by size, or shift-invert throughout
+            rate_h, route = _hill_rate(system, dominant, N, route_at)
+            if route == "shift-invert" and np.isfinite(rate_h) and np.isfinite(rate_m):
+                coarse, _ = _hill_rate(system, dominant, N - N // 4, route_at)
+                if not abs(coarse - rate_h) <= allowed:
+                    rate_h = np.nan  # not converged in N
         except ConvergenceError:
             rate_h, route = np.nan, "unresolved"
         agree = np.isfinite(rate_h) and (
@@ -267,16 +278,34 @@ def stability(system: Any, multipliers: Any = None, exponents: Any = None) -> St
         raise ConvergenceError(
             f"stability: the monodromy gives a largest exponent real part of {rate_m:.9g} "
             f"per rev (multiplier {worst:.6g}) and the Hill matrix (N = {N}, {route}) "
-            f"{rate_h:.9g}; they differ by more than {allowed:.3g}, so neither decides. "
-            "The coefficients may be too rough for the Hill truncation, or the step maps "
-            "did not converge"
+            f"{rate_h:.9g}; they differ by more than {allowed:.3g} (or the Hill value "
+            "did not converge in N), so neither decides. The coefficients may be too "
+            "rough for the Hill truncation, or the step maps did not converge"
         )
     threshold = math.log1p(-STABILITY_MARGIN) / (2 * np.pi)
     stable = bool(max(rate_m, rate_h) < threshold)
     return Stability(stable, worst, rate_m, float(rate_h), N, route)
 
 
-def _hill_rate(system: Any, dominant: complex, N: int) -> tuple[float, str]:
+def _start_harmonics(system: Any) -> tuple[int, bool]:
+    """The first Hill truncation N, and whether the Hill matrix is decomposed in full.
+
+    A Hill matrix of at most :data:`_FULL_HILL_SIZE` rows at ``N = max(K, 8)`` is
+    decomposed in full there (every exponent must be resolved); a larger one goes
+    by shift-invert from ``N =`` :data:`_SHIFT_INVERT_HARMONICS`, doubled while
+    its value has not converged or disagrees with the monodromy (the blade at 40
+    elements, mu = 0.3, K = 18: the dominant exponent agrees to 2e-9 per rev at
+    N = 6 and 1e-13 at N = 12, against the tolerance 1e-5).
+    """
+    n, K = system.n_states, system.harmonics
+    N = max(K, 8)
+    if (2 * N + 1) * n <= _FULL_HILL_SIZE:
+        return N, True
+    return _SHIFT_INVERT_HARMONICS, False
+
+
+def _hill_rate(system: Any, dominant: complex, N: int, full: bool | None = None
+               ) -> tuple[float, str]:
     """Largest real part from the Hill matrix: all exponents, or the one at ``dominant``.
 
     Shift-invert route: a state matrix that is block upper triangular (a series
@@ -289,7 +318,9 @@ def _hill_rate(system: Any, dominant: complex, N: int) -> tuple[float, str]:
     n, K = system.n_states, system.harmonics
     if K == 0:  # constant: the eigenvalues of A themselves
         return float(np.linalg.eigvals(system.a[0].real).real.max()), "full"
-    if (2 * N + 1) * n <= _FULL_HILL_SIZE:
+    if full is None:
+        full = (2 * N + 1) * n <= _FULL_HILL_SIZE
+    if full:
         return float(hill_exponents(system, N).real.max()), "full"
     if not np.isfinite(dominant.real):
         return -np.inf, "shift-invert"
