@@ -23,11 +23,17 @@ where S solves the periodic Riccati-type equation (the off-block part of
     S' = Lambda S - S Lambda + [F (I + S)]_ob - S [F (I + S)]_bd ,
 
 harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
-different clusters, iterated to a fixed point on M azimuths (FFT). The divisors
-between clusters are large against the coupling, so the iteration contracts (about
-0.25 a pass on the blade); where it diverges or stalls (a resonance beyond the
-first-order test) the pair that grows is joined and it starts again, at most
-:data:`_MAX_MERGES` times (the block decoupling of periodic systems; Bittanti &
+different clusters, iterated to a fixed point on the decoupling's own grid of
+``4 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
+to the grid asked for). A column of S moves with its own cluster's columns alone,
+so each group of columns is frozen once it has converged (the fast modes' columns
+in 4-6 passes, the mid modes' in about 25 on the blade at mu = 0.3, where it
+contracts by about 0.3 a pass). Where it diverges or stalls (a resonance beyond the
+first-order test) the pair that grows names two clusters, which are joined and
+widened to :data:`_WIDENING` times their frequency half-span, and it starts again,
+at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics couple
+the low modes of the blade up to about 60/rev (a cluster of 27 modes at 20
+elements, 41 at 40) (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
 oscillator, e.g. Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear
@@ -35,8 +41,9 @@ Dynamical Systems*, ch. 2, here solved exactly rather than to one order).
 
 Each cluster's block is then a small system whose frequencies lie near its centre
 ``i w_c`` (an integer, the mean of its modes' frequencies): after the shift
-``eta_c = exp(i w_c t) y_c`` it is integrated by the fourth-order Magnus step at a
-step set by its own norm, not by the highest mode (a single-mode cluster is solved
+``eta_c = exp(i w_c t) y_c`` it is integrated by the sixth-order Magnus step at a
+step set by its own norm, not by the highest mode, in real coordinates when the
+cluster holds the conjugate of each of its modes (a single-mode cluster is solved
 in closed form: its exponent is the mean of ``D_ii`` and its periodic factor
 ``exp(int (D_ii - mean))``). The factorisation of the whole system is
 
@@ -59,8 +66,7 @@ import scipy.sparse
 import scipy.sparse.csgraph
 
 from rotorrandom.errors import ConvergenceError
-from rotorrandom.periodic.expm import expm_batched
-from rotorrandom.periodic.propagation import reduce_products
+from rotorrandom.periodic.expm import pade_expm
 from rotorrandom.threads import one_blas_thread
 
 __all__ = [
@@ -85,10 +91,12 @@ _GROWTH = 8.0
 #: near-resonance slows the fixed point, and its pair is joined as for a divergence.
 _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
-#: needs none; at mu = 0.8 the low modes couple up to 90/rev through the reverse-flow
-#: harmonics, the merges run on and the Magnus monodromy is cheaper (a failed attempt
-#: costs 1.8 s at 20 elements).
-_MAX_MERGES = 2
+#: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
+#: reverse-flow harmonics, reached in 4-6 widenings (a failed attempt costs 0.3-1 s
+#: at 20-40 elements, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
+_MAX_MERGES = 8
+#: A diverging pair's cluster is widened to this many times its frequency half-span.
+_WIDENING = 1.5
 #: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
 _GRID_FACTOR = 4
 #: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
@@ -204,6 +212,30 @@ class _Blocks(NamedTuple):
 
     diagonal: np.ndarray
     blocks: list
+
+
+def _join_band(
+    joined: np.ndarray, lam: np.ndarray, clusters: list[np.ndarray],
+    pair: tuple[int, int], partner: np.ndarray,
+) -> None:
+    """Join the diverging pair's clusters, widened to twice their frequency band.
+
+    The two clusters of the pair (and their conjugates) become one, with every mode
+    whose frequency lies within twice the half-span of the joined cluster's
+    frequencies from its centre: a divergence of the low modes' cluster at the next
+    mode up (the blade at mu = 0.8, where reverse flow couples the low modes up to
+    about 60/rev) is resolved in two widenings instead of one merge per mode pair;
+    two fast modes that meet join alone (their band is their own).
+    """
+    i, j = pair
+    members = np.concatenate([c for c in clusters if np.isin(c, [i, j]).any()])
+    members = np.union1d(members, partner[members])
+    freq = lam.imag
+    low, high = float(freq[members].min()), float(freq[members].max())
+    centre, half = 0.5 * (low + high), 0.5 * (high - low)
+    band = np.union1d(members, np.flatnonzero(np.abs(freq - centre) <= _WIDENING * half))
+    joined[np.ix_(band, band)] = True
+    np.fill_diagonal(joined, False)
 
 
 def _block_diagonal(
@@ -466,39 +498,113 @@ def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
     return exponent, np.exp(_samples(integral))
 
 
-def _block_maps(shifted: np.ndarray, per: int) -> np.ndarray:
-    """Fourth-order Magnus maps of the M grid intervals, ``per`` sub-steps each."""
+#: Gauss-Legendre nodes of the sixth-order Magnus step (fractions of the sub-step).
+_GAUSS3 = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
+
+
+def _commutator(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return x @ y - y @ x
+
+
+def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray:
+    """Sixth-order Magnus maps of the M grid intervals, ``per`` sub-steps each.
+
+    The step of Blanes, Casas, Oteo & Ros (2009), "The Magnus expansion and some of
+    its applications", *Phys. Rep.* 470, eq. (257), from the block at the three
+    Gauss-Legendre nodes of the sub-step::
+
+        a1 = h A_2,  a2 = sqrt(15) h (A_3 - A_1) / 3,  a3 = 10 h (A_3 - 2 A_2 + A_1) / 3,
+        C1 = [a1, a2],  C2 = -[a1, 2 a3 + C1] / 60,
+        Omega = a1 + a3 / 12 + [-20 a1 - a3 + C1, a2 + C2] / 240.
+
+    The block at the nodes of sub-step s of every interval at once is an inverse
+    FFT of its harmonics times ``exp(i q (s + c) h)``; the sub-steps are applied in
+    turn (memory M m^2, not M per m^2). ``real``: the block's samples are real (its
+    harmonics Hermitian, ``X_-q = conj(X_q)``), evaluated by a real inverse FFT of
+    harmonics 0..M/2 and stepped in real arithmetic.
+    """
     M, m, _ = shifted.shape
-    q = np.fft.fftfreq(M, 1.0 / M)
-    size = np.abs(shifted).reshape(M, -1).max(axis=1)
-    keep = np.flatnonzero(size > 1e-17 * size.max())  # the rest is below rounding
     h = 2 * np.pi / (M * per)
-    starts = h * np.arange(M * per)
-    r3 = math.sqrt(3.0) / 6.0
-    nodes = np.concatenate([starts + (0.5 - r3) * h, starts + (0.5 + r3) * h])
-    phase = np.exp(1j * np.outer(nodes, q[keep]))  # (2 M per, harmonics)
-    values = np.tensordot(phase, shifted[keep], axes=(1, 0))
-    a1, a2 = values[: M * per], values[M * per :]
-    omega = 0.5 * h * (a1 + a2) + (math.sqrt(3.0) / 12.0) * h * h * (a2 @ a1 - a1 @ a2)
-    return reduce_products(expm_batched(omega).reshape(M, per, m, m))
+    if real:
+        q = np.arange(M // 2 + 1)
+        harmonics = shifted[: M // 2 + 1].copy()
+        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-26)
+
+        def at(offset: float) -> np.ndarray:
+            phase = np.exp(1j * q * offset)[:, None, None]
+            return np.fft.irfft(harmonics * phase, n=M, axis=0) * M
+    else:
+        q = np.fft.fftfreq(M, 1.0 / M)
+
+        def at(offset: float) -> np.ndarray:
+            return np.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
+
+    maps = np.broadcast_to(np.eye(m, dtype=float if real else complex), (M, m, m)).copy()
+    r15 = math.sqrt(15.0)
+    for step in range(per):
+        a_1, a_2, a_3 = (at((step + c) * h) for c in _GAUSS3)
+        x1 = h * a_2
+        x2 = (r15 * h / 3.0) * (a_3 - a_1)
+        x3 = (10.0 * h / 3.0) * (a_3 - 2.0 * a_2 + a_1)
+        c1 = _commutator(x1, x2)
+        c2 = -_commutator(x1, 2.0 * x3 + c1) / 60.0
+        omega = x1 + x3 / 12.0 + _commutator(-20.0 * x1 - x3 + c1, x2 + c2) / 240.0
+        maps = pade_expm(omega) @ maps  # batched at every order (small norms)
+    return maps
 
 
-def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndarray, int]:
+def _real_basis(partner: np.ndarray) -> np.ndarray | None:
+    """Unitary T with ``T D T^H`` real for every D of the conjugate structure of A's modes.
+
+    ``partner`` (local to a cluster) pairs each mode with its conjugate; for a pair
+    (j, j') the coordinates ``(eta_j + eta_j') / sqrt(2)`` and ``i (eta_j - eta_j') /
+    sqrt(2)`` are real when ``eta_j' = conj(eta_j)``, a real mode is its own
+    coordinate. None if a partner lies outside the cluster.
+    """
+    m = partner.size
+    if np.any(partner < 0):
+        return None
+    t = np.zeros((m, m), dtype=complex)
+    r2 = 1.0 / math.sqrt(2.0)
+    for j in range(m):
+        k = int(partner[j])
+        if k == j:
+            t[j, j] = 1.0
+        elif j < k:
+            t[j, j], t[j, k] = r2, r2
+            t[k, j], t[k, k] = 1j * r2, -1j * r2
+    return t
+
+
+def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Exponents and periodic modes Y(t_k) (M, m, m) of a cluster block, by Magnus steps.
 
     ``d_coeffs`` are the block's Fourier coefficients (FFT order, M of them); the
     shifted block ``D_c - i centre I`` is stepped at ``h |.| <= _STEP_NORM`` at
     first, the sub-steps doubled until the interval maps move by at most
-    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is fourth order).
+    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is sixth order).
+    A cluster closed under conjugation (``partner``, local indices, -1 outside) with
+    centre 0 is stepped in the real coordinates of :func:`_real_basis` (a quarter
+    of the complex arithmetic) and its maps turned back.
     """
     M, m, _ = d_coeffs.shape
     shifted = d_coeffs.copy()
     shifted[0] -= 1j * centre * np.eye(m)
     norm = float(np.abs(shifted).sum(axis=0).sum(axis=1).max())
-    per = max(2, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
-    coarse = _block_maps(shifted, per)
+    per = max(1, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
+    basis = _real_basis(partner) if centre == 0 else None
+    if basis is not None:
+        real = basis @ shifted @ basis.conj().T
+
+        def maps_at(count: int) -> np.ndarray:
+            return basis.conj().T @ _block_maps(real, count, real=True) @ basis
+    else:
+        def maps_at(count: int) -> np.ndarray:
+            return _block_maps(shifted, count)
+    coarse = maps_at(per)
     while True:
-        fine = _block_maps(shifted, 2 * per)
+        fine = maps_at(2 * per)
         per *= 2
         moved = float(np.abs(fine - coarse).max())
         if moved <= BLOCK_RTOL or per >= _MAX_PER:
@@ -509,7 +615,7 @@ def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndar
             f"a cluster block's Magnus maps move by {moved:.2g} at {per} sub-steps per "
             "interval"
         )
-    intervals = fine + (fine - coarse) / 15.0
+    intervals = fine + (fine - coarse) / 63.0
     running = np.empty((M + 1, m, m), dtype=complex)
     running[0] = np.eye(m)
     for k in range(M):
@@ -612,8 +718,7 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
             M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner)
             break
         except _ResonanceError as resonance:
-            i, j = resonance.pair
-            joined[[i, j, partner[i], partner[j]], [j, i, partner[j], partner[i]]] = True
+            _join_band(joined, lam, clusters, resonance.pair, partner)
     else:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
@@ -636,7 +741,9 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
             psi[:, :, i] *= y_i[:, None]
             continue
         centre = round(float(lam[c].imag.mean()))
-        ex, yc, steps = _block_modes(_series(next(blocks)), centre)
+        where = {int(k): idx for idx, k in enumerate(c)}
+        local = np.array([where.get(int(partner[k]), -1) for k in c])
+        ex, yc, steps = _block_modes(_series(next(blocks)), centre, local)
         exponents[c] = ex
         psi[:, :, c] = psi[:, :, c] @ yc
         substeps = max(substeps, steps)
