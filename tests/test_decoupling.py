@@ -184,3 +184,147 @@ def test_a_wrong_factorisation_is_caught_by_the_floquet_residual(monkeypatch):
     monkeypatch.setattr(decoupling, "_scalar_modes", off_by_1e_6)
     with pytest.raises(DecouplingError, match="residual"):
         decoupled_factors(system.a, 64)
+
+
+# --- the fixed point's column freezing, the coarse grid, the sixth-order blocks, the
+# widened clusters (issue 27)
+
+
+def plain_fixed_point(lam, f_t, off, passes=200):
+    """The decoupling S by plain passes over all n x n entries (module docstring's
+    equation, no conjugate halving, no freezing): the reference for ``_fixed_point``."""
+    M, n = f_t.shape[:2]
+    q = np.fft.fftfreq(M, 1.0 / M)
+    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, :])[None]
+    live = off[None] & (np.abs(divisor) >= decoupling._RESONANT)
+    inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
+    s = np.zeros((M, n, n), dtype=complex)
+    for _ in range(passes):
+        g = f_t + f_t @ s
+        bd = np.where(off[None], 0.0, g)
+        rhs = np.where(off[None], g, 0.0) - s @ bd
+        s = np.fft.ifft(np.fft.fft(rhs, axis=0) * inv, axis=0)
+    return s
+
+
+def test_frozen_columns_give_the_fixed_point_of_all_entries():
+    # the freezing stops a group of columns when its change is below FIXED_POINT_TOL
+    # (1e-14 of |S|); at a contraction of ~0.3 a pass the rest of its passes would
+    # move it by less than half that: agreement with 200 plain passes to 1e-13
+    system = stiff_system(2, fast=(150.0, 151.5, 400.0))
+    K = system.harmonics
+    lam, v = np.linalg.eig(system.a[K].real)
+    lam, v = lam.astype(complex), v.astype(complex) / np.linalg.norm(v, axis=0)
+    f_coeffs = np.linalg.inv(v) @ system.a @ v
+    f_coeffs[K] = 0.0
+    clusters = decoupling._components(coupling_graph(lam, f_coeffs, 0.05), lam)
+    assert any(c.size > 1 for c in clusters)  # a block, so S D couples columns
+    label = np.empty(lam.size, dtype=int)
+    for idx, c in enumerate(clusters):
+        label[c] = idx
+    off = label[:, None] != label[None, :]
+    M = 64
+    f_fft = np.zeros((M, lam.size, lam.size), dtype=complex)
+    f_fft[np.arange(-K, K + 1) % M] = f_coeffs
+    f_t = np.fft.ifft(f_fft, axis=0) * M
+    got, _ = decoupling._fixed_point(lam, f_t, off, clusters, decoupling._conjugates(lam, v))
+    want = plain_fixed_point(lam, f_t, off)
+    assert np.abs(got - want).max() < 1e-13 * max(1.0, np.abs(want).max())
+
+
+def test_interpolation_is_exact_for_a_trigonometric_polynomial():
+    # closed form: harmonics below the coarse grid's Nyquist rate are reproduced on
+    # the fine grid to rounding
+    rng = np.random.default_rng(5)
+    coeffs = rng.normal(size=(7, 2, 2)) + 1j * rng.normal(size=(7, 2, 2))  # q = -3..3
+    def at(t):
+        return np.einsum("tq,qij->tij", np.exp(1j * np.outer(t, np.arange(-3, 4))), coeffs)
+    coarse = at(2 * np.pi * np.arange(16) / 16)
+    fine = decoupling._interpolated(coarse, 64)
+    assert np.abs(fine - at(2 * np.pi * np.arange(64) / 64)).max() < 1e-13
+
+
+def periodic_block(seed, m=4, conjugate=False):
+    """Harmonics (FFT order, M = 32) of a smooth periodic block, norm about 3, with the
+    conjugate structure of A's modes (``P conj(D(t)) P = D(t)``, P the pair swap) if asked."""
+    rng = np.random.default_rng(seed)
+    M = 32
+    d = np.zeros((M, m, m), dtype=complex)
+    for q in (-2, -1, 0, 1, 2):
+        d[q % M] = (rng.normal(size=(m, m)) + 1j * rng.normal(size=(m, m))) / (1 + q * q)
+    d[0] -= 1.5 * np.eye(m)
+    if conjugate:  # modes (0, 1), (2, 3) conjugate pairs: D_ij(q) = conj(D_i'j'(-q))
+        swap = np.array([1, 0, 3, 2])
+        mirrored = np.conj(d[(-np.arange(M)) % M][:, swap][:, :, swap])
+        d = 0.5 * (d + mirrored)
+    return d
+
+
+def block_monodromy_by_solve_ivp(d):
+    """The block's monodromy by DOP853 at rtol 1e-13 (independent of Magnus)."""
+    from scipy.integrate import solve_ivp
+
+    M, m, _ = d.shape
+    q = np.fft.fftfreq(M, 1.0 / M)
+
+    def rhs(t, y):
+        a = np.tensordot(np.exp(1j * q * t), d, axes=(0, 0))
+        return (a @ y.reshape(m, m)).reshape(-1)
+
+    sol = solve_ivp(rhs, (0, 2 * np.pi), np.eye(m, dtype=complex).reshape(-1),
+                    method="DOP853", rtol=1e-13, atol=1e-14)
+    return sol.y[:, -1].reshape(m, m)
+
+
+def product(maps):
+    out = np.eye(maps.shape[1], dtype=complex)
+    for x in maps:
+        out = x @ out
+    return out
+
+
+def test_block_maps_are_sixth_order_and_equal_solve_ivp():
+    d = periodic_block(0)
+    want = block_monodromy_by_solve_ivp(d)
+    scale = np.abs(want).max()  # the block grows: |monodromy| ~ 2e4
+    errors = [np.abs(product(decoupling._block_maps(d, per)) - want).max() / scale
+              for per in (4, 8)]
+    # sixth order: halving the step divides the error by 2^6 = 64 (measured 63.7-64.0;
+    # 40-100 allows the higher terms); at 8 sub-steps per interval (h |D| ~ 0.03) the
+    # relative error is 3e-11, DOP853's own (rtol 1e-13) far below it
+    assert 40 < errors[0] / errors[1] < 100
+    assert errors[1] < 1e-10
+
+
+def test_real_coordinates_give_the_complex_maps():
+    # a conjugate-closed block stepped in the real coordinates of _real_basis and
+    # turned back equals the complex stepping to rounding (the same arithmetic in
+    # another basis)
+    d = periodic_block(1, conjugate=True)
+    basis = decoupling._real_basis(np.array([1, 0, 3, 2]))
+    real = basis @ d @ basis.conj().T
+    samples = np.fft.ifft(real, axis=0)
+    assert np.abs(samples.imag).max() < 1e-14  # real in time
+    got = basis.conj().T @ decoupling._block_maps(real, 2, real=True) @ basis
+    assert np.abs(got - decoupling._block_maps(d, 2)).max() < 1e-13
+
+
+def test_widened_clusters_at_high_advance_ratio_against_the_magnus_monodromy(monkeypatch):
+    # the 8-element blade at mu = 0.8 with reverse flow: the first clusters diverge and
+    # are widened (the route that replaces the Magnus fallback of the stiff blade);
+    # against the Magnus monodromy of the whole system (2048 sub-steps, affordable
+    # here): the Magnus maps' estimate 1e-9 before extrapolation bounds the difference
+    system = blade_system(8, mu=0.8)
+    widenings = []
+    original = decoupling._join_band
+
+    def counted(*args):
+        widenings.append(args[3])
+        return original(*args)
+
+    monkeypatch.setattr(decoupling, "_join_band", counted)
+    got = decoupled_factors(system.a, 256)
+    assert widenings
+    want = _magnus_factors(system, 256, default_substeps_per_rev(system))
+    assert matched_multiplier_error(np.exp(2 * np.pi * got.exponents), want.multipliers) < 1e-9
+    assert got.residual < decoupling.RESIDUAL_TOL

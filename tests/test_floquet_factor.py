@@ -407,3 +407,33 @@ def test_step_maps_in_closed_form_on_the_packaged_blade():
     # measured 4.5e-11 (Phi) and 7.5e-12 (Q) of the largest entry
     assert np.abs(phi - phi_ref).max() < 1e-9 * np.abs(phi_ref).max()
     assert np.abs(q - q_ref).max() < 1e-9 * np.abs(q_ref).max()
+
+
+def test_shift_invert_stability_from_a_small_truncation_equals_the_dense_hill_matrix():
+    # 20 states, K = 15 with harmonics decaying like 0.3^|k| (as the blade's do):
+    # (2 max(K, 8) + 1) n = 620 > 600, so the shift-invert route from N = 8, its
+    # convergence shown against N = 6. Independent reference: every eigenvalue of the
+    # dense Hill matrix at N = 16, the one nearest the monodromy's dominant exponent
+    # (on any branch: the rate is its real part); both exact to the eigensolvers'
+    # rounding and the truncation's exponential convergence (1e-9 per rev measured
+    # 1e-12, inside AGREEMENT_TOL = 1e-5)
+    from rotorrandom.periodic import floquet
+    from rotorrandom.periodic.hill import hill_matrix
+    from rotorrandom.threads import one_blas_thread
+
+    K = 15
+    rough = random_system(7, n=20, m=1, p=1, K=K)
+    decay = 0.3 ** np.abs(np.arange(-K, K + 1))
+    a = rough.a * decay[:, None, None]
+    system = PeriodicSystem(a, rough.b, rough.c)
+    floquet._HILL_SHARED.clear()
+    verdict = stability(system)
+    assert verdict.hill_route == "shift-invert"
+    assert verdict.hill_harmonics == floquet._SHIFT_INVERT_HARMONICS
+    dominant = np.log(complex(verdict.multiplier)) / (2 * np.pi)
+    with one_blas_thread():  # a 660 x 660 eig: threads only wait for each other
+        values = np.linalg.eigvals(hill_matrix(system, 16))
+    shifted = values[:, None] - (dominant + 1j * np.arange(-16, 17))[None, :]
+    nearest = values[np.unravel_index(np.argmin(np.abs(shifted)), shifted.shape)[0]]
+    assert abs(verdict.hill_rate - nearest.real) < 1e-9
+    assert abs(verdict.monodromy_rate - verdict.hill_rate) < floquet.AGREEMENT_TOL

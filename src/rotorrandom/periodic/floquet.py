@@ -295,7 +295,9 @@ def _start_harmonics(system: Any) -> tuple[int, bool]:
     by shift-invert from ``N =`` :data:`_SHIFT_INVERT_HARMONICS`, doubled while
     its value has not converged or disagrees with the monodromy (the blade at 40
     elements, mu = 0.3, K = 18: the dominant exponent agrees to 2e-9 per rev at
-    N = 6 and 1e-13 at N = 12, against the tolerance 1e-5).
+    N = 6 and 1e-13 at N = 12, against the tolerance 1e-5). Coefficients whose
+    harmonics do not decay cost one or two more doublings than a start at ``max(K,
+    8)`` would (a random 40-state system with K = 10 at full amplitude: N = 32).
     """
     n, K = system.n_states, system.harmonics
     N = max(K, 8)
