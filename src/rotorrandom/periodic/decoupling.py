@@ -678,8 +678,10 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     a : ndarray (2K+1, n, n)
         Fourier coefficients of A(t), harmonics -K..K (``PeriodicSystem.a``).
     samples : int
-        Azimuths M of the grid (a power of two, at least 4 (2K + 1)); doubled while
-        the series of S or of the blocks are not resolved.
+        Azimuths M of the grid of the result (a power of two). The fixed point runs
+        on its own grid of ``4 (2K + 1)`` azimuths rounded up to a power of two,
+        doubled while the series of S or of the blocks are not resolved, and S and
+        D are interpolated to ``samples`` when that is finer.
 
     Returns
     -------
