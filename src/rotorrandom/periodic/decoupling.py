@@ -92,8 +92,8 @@ _GROWTH = 8.0
 _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
 #: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
-#: reverse-flow harmonics, reached in 4-6 widenings (a failed attempt costs 0.3-1 s
-#: at 20-40 elements, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
+#: reverse-flow harmonics, reached in 4 widenings at 20 elements (3 failed attempts,
+#: 0.3-1 s each, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
 _MAX_MERGES = 8
 #: A diverging pair's cluster is widened to this many times its frequency half-span.
 _WIDENING = 1.5
