@@ -23,11 +23,17 @@ where S solves the periodic Riccati-type equation (the off-block part of
     S' = Lambda S - S Lambda + [F (I + S)]_ob - S [F (I + S)]_bd ,
 
 harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
-different clusters, iterated to a fixed point on M azimuths (FFT). The divisors
-between clusters are large against the coupling, so the iteration contracts (about
-0.25 a pass on the blade); where it diverges or stalls (a resonance beyond the
-first-order test) the pair that grows is joined and it starts again, at most
-:data:`_MAX_MERGES` times (the block decoupling of periodic systems; Bittanti &
+different clusters, iterated to a fixed point on the decoupling's own grid of
+``4 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
+to the grid asked for). A column of S moves with its own cluster's columns alone,
+so each group of columns is frozen once it has converged (the fast modes' columns
+in 4-6 passes, the mid modes' in about 25 on the blade at mu = 0.3, where it
+contracts by about 0.3 a pass). Where it diverges or stalls (a resonance beyond the
+first-order test) the pair that grows names two clusters, which are joined and
+widened to :data:`_WIDENING` times their frequency half-span, and it starts again,
+at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics couple
+the low modes of the blade up to about 60/rev (a cluster of 27 modes at 20
+elements, 41 at 40) (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
 oscillator, e.g. Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear
@@ -35,8 +41,9 @@ Dynamical Systems*, ch. 2, here solved exactly rather than to one order).
 
 Each cluster's block is then a small system whose frequencies lie near its centre
 ``i w_c`` (an integer, the mean of its modes' frequencies): after the shift
-``eta_c = exp(i w_c t) y_c`` it is integrated by the fourth-order Magnus step at a
-step set by its own norm, not by the highest mode (a single-mode cluster is solved
+``eta_c = exp(i w_c t) y_c`` it is integrated by the sixth-order Magnus step at a
+step set by its own norm, not by the highest mode, in real coordinates when the
+cluster holds the conjugate of each of its modes (a single-mode cluster is solved
 in closed form: its exponent is the mean of ``D_ii`` and its periodic factor
 ``exp(int (D_ii - mean))``). The factorisation of the whole system is
 
@@ -52,15 +59,14 @@ psi_j|``; otherwise :class:`DecouplingError` is raised and
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.sparse
 import scipy.sparse.csgraph
 
 from rotorrandom.errors import ConvergenceError
-from rotorrandom.periodic.expm import expm_batched
-from rotorrandom.periodic.propagation import reduce_products
+from rotorrandom.periodic.expm import pade_expm
 from rotorrandom.threads import one_blas_thread
 
 __all__ = [
@@ -85,10 +91,12 @@ _GROWTH = 8.0
 #: near-resonance slows the fixed point, and its pair is joined as for a divergence.
 _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
-#: needs none; at mu = 0.8 the low modes couple up to 90/rev through the reverse-flow
-#: harmonics, the merges run on and the Magnus monodromy is cheaper (a failed attempt
-#: costs 1.8 s at 20 elements).
-_MAX_MERGES = 2
+#: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
+#: reverse-flow harmonics, reached in 4 widenings at 20 elements (3 failed attempts,
+#: 0.3-1 s each, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
+_MAX_MERGES = 8
+#: A diverging pair's cluster is widened to this many times its frequency half-span.
+_WIDENING = 1.5
 #: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
 _GRID_FACTOR = 4
 #: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
@@ -191,26 +199,75 @@ def _components(joined: np.ndarray, lam: np.ndarray) -> list[np.ndarray]:
     return sorted(groups, key=lambda g: float(lam[g].imag.min()))
 
 
+class _Blocks(NamedTuple):
+    """The block-diagonal D(t) on the grid: its diagonal, and each cluster's block.
+
+    Parameters
+    ----------
+    diagonal : ndarray (M, n), complex
+        ``D_ii(t_k)`` (the whole of D for a one-mode cluster).
+    blocks : list of ndarray (M, m, m), complex
+        ``D_c(t_k)`` of each cluster of more than one mode, in the order of the clusters.
+    """
+
+    diagonal: np.ndarray
+    blocks: list
+
+
+def _join_band(
+    joined: np.ndarray, lam: np.ndarray, clusters: list[np.ndarray],
+    pair: tuple[int, int], partner: np.ndarray,
+) -> None:
+    """Join the diverging pair's clusters, widened to twice their frequency band.
+
+    The two clusters of the pair (and their conjugates) become one, with every mode
+    whose frequency lies within twice the half-span of the joined cluster's
+    frequencies from its centre: a divergence of the low modes' cluster at the next
+    mode up (the blade at mu = 0.8, where reverse flow couples the low modes up to
+    about 60/rev) is resolved in two widenings instead of one merge per mode pair;
+    two fast modes that meet join alone (their band is their own).
+    """
+    i, j = pair
+    members = np.concatenate([c for c in clusters if np.isin(c, [i, j]).any()])
+    members = np.union1d(members, partner[members])
+    freq = lam.imag
+    low, high = float(freq[members].min()), float(freq[members].max())
+    centre, half = 0.5 * (low + high), 0.5 * (high - low)
+    band = np.union1d(members, np.flatnonzero(np.abs(freq - centre) <= _WIDENING * half))
+    joined[np.ix_(band, band)] = True
+    np.fill_diagonal(joined, False)
+
+
 def _block_diagonal(
     lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
     partner: np.ndarray,
-) -> tuple[int, np.ndarray, np.ndarray, int]:
-    """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved."""
+) -> tuple[int, np.ndarray, _Blocks, int]:
+    """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved.
+
+    ``D = Lambda + [F (I + S)]_bd`` is formed on the diagonal blocks alone (a row of
+    F times a column of S per diagonal entry), not as the full product.
+    """
     K, n = f_coeffs.shape[0] // 2, lam.size
     label = np.empty(n, dtype=int)
     for idx, c in enumerate(clusters):
         label[c] = idx
     off = label[:, None] != label[None, :]
     ks = np.arange(-K, K + 1)
+    kept = np.arange(n) <= partner  # S's other columns are conjugates: the same tail
     while True:
         f_fft = np.zeros((M, n, n), dtype=complex)
         f_fft[ks % M] = f_coeffs
         f_t = _samples(f_fft)
         s_t, passes = _fixed_point(lam, f_t, off, clusters, partner)
-        g_t = f_t + f_t @ s_t
-        d_t = np.where(off[None], 0.0, g_t) + np.diag(lam)[None]
-        if max(_tail(_series(s_t)), _tail(_series(d_t))) <= _TAIL:
-            return M, s_t, d_t, passes
+        diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
+        diagonal += np.einsum("tii->ti", f_t)
+        blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
+                  + np.diag(lam[c]) for c in clusters if c.size > 1]
+        d = _Blocks(diagonal, blocks)
+        tail = max([_tail(_series(s_t[:, :, kept])), _tail(_series(diagonal))]
+                   + [_tail(_series(block)) for block in blocks])
+        if tail <= _TAIL:
+            return M, s_t, d, passes
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
@@ -242,6 +299,23 @@ def _series(values: np.ndarray) -> np.ndarray:
     return np.fft.fft(values, axis=0) / values.shape[0]
 
 
+def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
+    """Samples on a finer uniform grid of a series resolved on ``values``' grid (axis 0).
+
+    Trigonometric interpolation: the Fourier coefficients padded with zeros above
+    the coarse grid's Nyquist harmonic, whose own coefficient is split between +-M/2
+    (exact for a series whose energy there is below the tail test's 1e-26).
+    """
+    M = values.shape[0]
+    coeffs = _series(values)
+    fine = np.zeros((samples, *values.shape[1:]), dtype=complex)
+    half = M // 2
+    fine[:half] = coeffs[:half]
+    fine[samples - half + 1:] = coeffs[half + 1:]
+    fine[half] = fine[samples - half] = 0.5 * coeffs[half]
+    return _samples(fine)
+
+
 def _samples(coeffs: np.ndarray) -> np.ndarray:
     return np.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
 
@@ -255,6 +329,29 @@ def _tail(coeffs: np.ndarray) -> float:
     return float(energy[q > M // 4].sum()) / total if total > 0 else 0.0
 
 
+def _column_groups(
+    clusters: list[np.ndarray], col: np.ndarray, partner: np.ndarray, count: int
+) -> np.ndarray:
+    """Group label of each kept column: the kept columns one cluster's block products use.
+
+    Column j of a pass depends on column j of S alone, except through ``S D`` on a
+    cluster's block, which couples the columns of S in that cluster (kept, or the
+    conjugates of kept ones): those are iterated, and frozen, together.
+    """
+    label = np.arange(count)
+
+    def root(k: int) -> int:
+        while label[k] != k:
+            k = label[k]
+        return k
+
+    for c in clusters:
+        members = [int(col[k]) if col[k] >= 0 else int(col[partner[k]]) for k in c]
+        for k in members[1:]:
+            label[root(k)] = root(members[0])
+    return np.array([root(k) for k in range(count)])
+
+
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
     partner: np.ndarray,
@@ -265,54 +362,47 @@ def _fixed_point(
     ``L^-1`` the division by ``i q - lambda_i + lambda_j`` harmonic by harmonic. A is
     real, so with ``partner`` the conjugate of each mode ``S_{i' j'} = conj(S_ij)``:
     only one column of each conjugate pair is computed (one batched n x n/2
-    product and two FFTs a pass). It contracts linearly (about 0.25 a pass on the
+    product and two FFTs a pass). It contracts linearly (about 0.3 a pass on the
     packaged blade, whose clusters are joined above a first-order coupling of 0.05).
+    A column of S is updated from itself and its cluster's columns alone, so a group
+    of columns (:func:`_column_groups`) whose change is below the tolerance is
+    frozen and the passes go on with the rest (a Jacobi iteration stopped per
+    independent block): on the blade the fast modes' columns converge in 4-6
+    passes, the mid modes' (near-resonant with the low cluster at harmonics 8-11)
+    in 25, and a pass costs the columns still moving (35-50 % of the work of
+    iterating all columns to the last pass).
     """
     M, n = f_t.shape[:2]
     kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
     col = np.full(n, -1)
     col[kept] = np.arange(kept.size)
     q = np.fft.fftfreq(M, 1.0 / M)
-    off_k = off[:, kept]
     divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
-    live = off_k[None] & (np.abs(divisor) >= _RESONANT)
+    # zero on the clusters' diagonal blocks: the division also takes the off-block part
+    live = off[:, kept][None] & (np.abs(divisor) >= _RESONANT)
     inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
-    rows, cols = np.nonzero(~off_k)  # the diagonal blocks' entries (kept columns)
     blocks = [c for c in clusters if c.size > 1]
-    f_k = np.ascontiguousarray(f_t[:, :, kept])
-
-    def column(x: np.ndarray, k: int) -> np.ndarray:
-        """Column k of the full matrix from the kept columns x (M, n, kept)."""
-        return x[:, :, col[k]] if col[k] >= 0 else np.conj(x[:, partner, col[partner[k]]])
-
+    group = _column_groups(clusters, col, partner, kept.size)
     s = np.zeros((M, n, kept.size), dtype=complex)
+    active = np.arange(kept.size)
+    work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
     change = scale = best = last = np.inf
+    frozen_scale = 1.0
     slow = 0
     for passes in range(1, MAX_PASSES + 1):
-        g = f_t @ s
-        g += f_k  # F (I + S), kept columns
-        d = g[:, kept, np.arange(kept.size)]  # its diagonal at the kept columns
-        products = []
-        for c in blocks:  # S D on a block's kept columns: all of the block's columns of S
-            mine = c[col[c] >= 0]
-            if mine.size == 0:  # the conjugate of a block whose kept columns are done
-                continue
-            s_c = np.stack([column(s, k) for k in c], axis=-1)  # (M, n, |c|)
-            d_c = np.stack([column(g, k)[:, c] for k in mine], axis=-1)  # (M, |c|, mine)
-            products.append((col[mine], s_c @ d_c - s[:, :, col[mine]] * d[:, None, col[mine]]))
-        g[:, rows, cols] = 0.0  # the off-block part, less S times the diagonal blocks
-        g -= s * d[:, None, :]
-        for where, extra in products:
-            g[:, :, where] -= extra
-        new = _samples(_series(g) * inv)
-        moved = np.abs(new - s).max(axis=0)
+        new, moved = work.step()
         change = float(moved.max())
-        s = new
-        scale = max(float(np.abs(s).max()), 1.0)
-        if change <= FIXED_POINT_TOL * scale:
+        scale = max(frozen_scale, float(np.abs(new).max()))
+        done = np.ones(kept.size, dtype=bool)
+        done[active] = moved.max(axis=0) <= FIXED_POINT_TOL * scale
+        moving = np.zeros(kept.size, dtype=bool)
+        np.logical_or.at(moving, group, ~done)
+        if not moving.any():
+            s[:, :, active] = new
             full = np.empty((M, n, n), dtype=complex)
-            for k in range(n):
-                full[:, :, k] = column(s, k)
+            full[:, :, kept] = s
+            rest = np.flatnonzero(col < 0)
+            full[:, :, rest] = np.conj(s[:, partner][:, :, col[partner[rest]]])
             return full, passes
         slow = slow + 1 if change > _SLOW_RATE * last else 0
         best, last = min(best, change), change
@@ -321,11 +411,78 @@ def _fixed_point(
             # harmonic beyond K): the entry that grows most names the pair to join
             i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
                                     moved.shape)
-            raise _ResonanceError(int(i), int(kept[j]))
+            raise _ResonanceError(int(i), int(kept[active[j]]))
+        still = moving[group]
+        if still[active].all():
+            work.s = new
+            continue
+        s[:, :, active] = new
+        frozen_scale = max(frozen_scale, float(np.abs(new[:, :, ~still[active]]).max()))
+        active = np.flatnonzero(still)
+        work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
     raise DecouplingError(
         f"the slow-fast decoupling did not converge in {passes} passes (last change "
         f"{change:.2g} of {scale:.2g})"
     )
+
+
+class _ActiveColumns:
+    """The fixed-point pass of :func:`_fixed_point` on the kept columns still moving.
+
+    Holds contiguous copies of those columns of S, F and the harmonic divisors, so
+    that a pass is one batched product, two FFTs and a few elementwise operations
+    on them alone.
+    """
+
+    def __init__(self, f_t: np.ndarray, kept: np.ndarray, col: np.ndarray,
+                 partner: np.ndarray, blocks: list[np.ndarray], inv: np.ndarray,
+                 s: np.ndarray, active: np.ndarray) -> None:
+        self.f_t = f_t
+        self.f_a = f_t[:, :, kept[active]]
+        self.inv = inv[:, :, active]
+        self.s = s[:, :, active]
+        self.diagonal = (kept[active], np.arange(active.size))
+        local = np.full(kept.size, -1)
+        local[active] = np.arange(active.size)
+        self.partner = partner
+        # per active block: (where each of its modes' columns is, conjugated or not;
+        # local columns of its kept modes)
+        self.blocks = []
+        for c in blocks:
+            mine = c[col[c] >= 0]
+            if mine.size == 0 or local[col[mine[0]]] < 0:  # conjugate block, or frozen
+                continue
+            source = [(local[col[k]], False) if col[k] >= 0
+                      else (local[col[partner[k]]], True) for k in c]
+            self.blocks.append((c, source, local[col[mine]], np.flatnonzero(col[c] >= 0)))
+
+    def _columns(self, x: np.ndarray, source: list[tuple[int, bool]],
+                 rows: Any = slice(None)) -> np.ndarray:
+        """Columns of the full matrix from the active kept columns x (conjugates of kept)."""
+        out = [np.conj(x[:, self.partner, j][:, rows]) if conj else x[:, rows, j]
+               for j, conj in source]
+        return np.stack(out, axis=-1)
+
+    def step(self) -> tuple[np.ndarray, np.ndarray]:
+        """One pass: the new active columns of S and each entry's largest change."""
+        s = self.s
+        g = self.f_t @ s
+        g += self.f_a  # F (I + S)
+        d = g[:, self.diagonal[0], self.diagonal[1]]  # its diagonal at these columns
+        products = [
+            (where, self._columns(s, source) @ self._columns(g, source, c)[:, :, mine]
+             - s[:, :, where] * d[:, None, where])
+            for c, source, where, mine in self.blocks
+        ]
+        g -= s * d[:, None, :]  # less S times the diagonal blocks (their off part)
+        for where, extra in products:
+            g[:, :, where] -= extra
+        # the division by i q - lambda_i + lambda_j (zero on the diagonal blocks)
+        new = np.fft.fft(g, axis=0)
+        new *= self.inv
+        new = np.fft.ifft(new, axis=0)
+        moved = np.abs(new - s).max(axis=0)
+        return new, moved
 
 
 def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
@@ -341,39 +498,113 @@ def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
     return exponent, np.exp(_samples(integral))
 
 
-def _block_maps(shifted: np.ndarray, per: int) -> np.ndarray:
-    """Fourth-order Magnus maps of the M grid intervals, ``per`` sub-steps each."""
+#: Gauss-Legendre nodes of the sixth-order Magnus step (fractions of the sub-step).
+_GAUSS3 = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
+
+
+def _commutator(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return x @ y - y @ x
+
+
+def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray:
+    """Sixth-order Magnus maps of the M grid intervals, ``per`` sub-steps each.
+
+    The step of Blanes, Casas, Oteo & Ros (2009), "The Magnus expansion and some of
+    its applications", *Phys. Rep.* 470, eq. (257), from the block at the three
+    Gauss-Legendre nodes of the sub-step::
+
+        a1 = h A_2,  a2 = sqrt(15) h (A_3 - A_1) / 3,  a3 = 10 h (A_3 - 2 A_2 + A_1) / 3,
+        C1 = [a1, a2],  C2 = -[a1, 2 a3 + C1] / 60,
+        Omega = a1 + a3 / 12 + [-20 a1 - a3 + C1, a2 + C2] / 240.
+
+    The block at the nodes of sub-step s of every interval at once is an inverse
+    FFT of its harmonics times ``exp(i q (s + c) h)``; the sub-steps are applied in
+    turn (memory M m^2, not M per m^2). ``real``: the block's samples are real (its
+    harmonics Hermitian, ``X_-q = conj(X_q)``), evaluated by a real inverse FFT of
+    harmonics 0..M/2 and stepped in real arithmetic.
+    """
     M, m, _ = shifted.shape
-    q = np.fft.fftfreq(M, 1.0 / M)
-    size = np.abs(shifted).reshape(M, -1).max(axis=1)
-    keep = np.flatnonzero(size > 1e-17 * size.max())  # the rest is below rounding
     h = 2 * np.pi / (M * per)
-    starts = h * np.arange(M * per)
-    r3 = math.sqrt(3.0) / 6.0
-    nodes = np.concatenate([starts + (0.5 - r3) * h, starts + (0.5 + r3) * h])
-    phase = np.exp(1j * np.outer(nodes, q[keep]))  # (2 M per, harmonics)
-    values = np.tensordot(phase, shifted[keep], axes=(1, 0))
-    a1, a2 = values[: M * per], values[M * per :]
-    omega = 0.5 * h * (a1 + a2) + (math.sqrt(3.0) / 12.0) * h * h * (a2 @ a1 - a1 @ a2)
-    return reduce_products(expm_batched(omega).reshape(M, per, m, m))
+    if real:
+        q = np.arange(M // 2 + 1)
+        harmonics = shifted[: M // 2 + 1].copy()
+        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-26)
+
+        def at(offset: float) -> np.ndarray:
+            phase = np.exp(1j * q * offset)[:, None, None]
+            return np.fft.irfft(harmonics * phase, n=M, axis=0) * M
+    else:
+        q = np.fft.fftfreq(M, 1.0 / M)
+
+        def at(offset: float) -> np.ndarray:
+            return np.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
+
+    maps = np.broadcast_to(np.eye(m, dtype=float if real else complex), (M, m, m)).copy()
+    r15 = math.sqrt(15.0)
+    for step in range(per):
+        a_1, a_2, a_3 = (at((step + c) * h) for c in _GAUSS3)
+        x1 = h * a_2
+        x2 = (r15 * h / 3.0) * (a_3 - a_1)
+        x3 = (10.0 * h / 3.0) * (a_3 - 2.0 * a_2 + a_1)
+        c1 = _commutator(x1, x2)
+        c2 = -_commutator(x1, 2.0 * x3 + c1) / 60.0
+        omega = x1 + x3 / 12.0 + _commutator(-20.0 * x1 - x3 + c1, x2 + c2) / 240.0
+        maps = pade_expm(omega) @ maps  # batched at every order (small norms)
+    return maps
 
 
-def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndarray, int]:
+def _real_basis(partner: np.ndarray) -> np.ndarray | None:
+    """Unitary T with ``T D T^H`` real for every D of the conjugate structure of A's modes.
+
+    ``partner`` (local to a cluster) pairs each mode with its conjugate; for a pair
+    (j, j') the coordinates ``(eta_j + eta_j') / sqrt(2)`` and ``i (eta_j - eta_j') /
+    sqrt(2)`` are real when ``eta_j' = conj(eta_j)``, a real mode is its own
+    coordinate. None if a partner lies outside the cluster.
+    """
+    m = partner.size
+    if np.any(partner < 0):
+        return None
+    t = np.zeros((m, m), dtype=complex)
+    r2 = 1.0 / math.sqrt(2.0)
+    for j in range(m):
+        k = int(partner[j])
+        if k == j:
+            t[j, j] = 1.0
+        elif j < k:
+            t[j, j], t[j, k] = r2, r2
+            t[k, j], t[k, k] = 1j * r2, -1j * r2
+    return t
+
+
+def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Exponents and periodic modes Y(t_k) (M, m, m) of a cluster block, by Magnus steps.
 
     ``d_coeffs`` are the block's Fourier coefficients (FFT order, M of them); the
     shifted block ``D_c - i centre I`` is stepped at ``h |.| <= _STEP_NORM`` at
     first, the sub-steps doubled until the interval maps move by at most
-    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is fourth order).
+    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is sixth order).
+    A cluster closed under conjugation (``partner``, local indices, -1 outside) with
+    centre 0 is stepped in the real coordinates of :func:`_real_basis` (a quarter
+    of the complex arithmetic) and its maps turned back.
     """
     M, m, _ = d_coeffs.shape
     shifted = d_coeffs.copy()
     shifted[0] -= 1j * centre * np.eye(m)
     norm = float(np.abs(shifted).sum(axis=0).sum(axis=1).max())
-    per = max(2, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
-    coarse = _block_maps(shifted, per)
+    per = max(1, math.ceil(2 * np.pi * norm / (M * _STEP_NORM)))
+    basis = _real_basis(partner) if centre == 0 else None
+    if basis is not None:
+        real = basis @ shifted @ basis.conj().T
+
+        def maps_at(count: int) -> np.ndarray:
+            return basis.conj().T @ _block_maps(real, count, real=True) @ basis
+    else:
+        def maps_at(count: int) -> np.ndarray:
+            return _block_maps(shifted, count)
+    coarse = maps_at(per)
     while True:
-        fine = _block_maps(shifted, 2 * per)
+        fine = maps_at(2 * per)
         per *= 2
         moved = float(np.abs(fine - coarse).max())
         if moved <= BLOCK_RTOL or per >= _MAX_PER:
@@ -384,7 +615,7 @@ def _block_modes(d_coeffs: np.ndarray, centre: int) -> tuple[np.ndarray, np.ndar
             f"a cluster block's Magnus maps move by {moved:.2g} at {per} sub-steps per "
             "interval"
         )
-    intervals = fine + (fine - coarse) / 15.0
+    intervals = fine + (fine - coarse) / 63.0
     running = np.empty((M + 1, m, m), dtype=complex)
     running[0] = np.eye(m)
     for k in range(M):
@@ -447,8 +678,10 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     a : ndarray (2K+1, n, n)
         Fourier coefficients of A(t), harmonics -K..K (``PeriodicSystem.a``).
     samples : int
-        Azimuths M of the grid (a power of two, at least 4 (2K + 1)); doubled while
-        the series of S or of the blocks are not resolved.
+        Azimuths M of the grid of the result (a power of two). The fixed point runs
+        on its own grid of ``4 (2K + 1)`` azimuths rounded up to a power of two,
+        doubled while the series of S or of the blocks are not resolved, and S and
+        D are interpolated to ``samples`` when that is finer.
 
     Returns
     -------
@@ -478,34 +711,44 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     f_coeffs[K] = 0.0
     joined = coupling_graph(lam, f_coeffs, COUPLING_LIMIT)
     partner = _conjugates(lam, v)
-    M = max(int(samples), 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length())
+    # the fixed point on its own grid (doubled until S and D are resolved), then
+    # interpolated to the grid asked for
+    M = 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length()
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
             M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner)
             break
         except _ResonanceError as resonance:
-            i, j = resonance.pair
-            joined[[i, j, partner[i], partner[j]], [j, i, partner[j], partner[i]]] = True
+            _join_band(joined, lam, clusters, resonance.pair, partner)
     else:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
         )
-    d_c = _series(d_t)
+    if samples > M:
+        s_t, M = _interpolated(s_t, samples), samples
+        d_t = _Blocks(_interpolated(d_t.diagonal, samples),
+                      [_interpolated(block, samples) for block in d_t.blocks])
+    # Psi = V (I + S) Y with Y block diagonal: each cluster's columns of V (I + S)
+    # times its block of Y (a column scaling for a one-mode cluster)
+    psi = np.matmul(v, s_t)
+    psi += v
     exponents = np.empty(n, dtype=complex)
-    y = np.zeros((M, n, n), dtype=complex)
     substeps = 0
+    blocks = iter(d_t.blocks)
     for c in clusters:
         if c.size == 1:
             i = int(c[0])
-            exponents[i], y[:, i, i] = _scalar_modes(d_t[:, i, i])
+            exponents[i], y_i = _scalar_modes(d_t.diagonal[:, i])
+            psi[:, :, i] *= y_i[:, None]
             continue
         centre = round(float(lam[c].imag.mean()))
-        ex, yc, steps = _block_modes(d_c[:, c[:, None], c[None, :]], centre)
+        where = {int(k): idx for idx, k in enumerate(c)}
+        local = np.array([where.get(int(partner[k]), -1) for k in c])
+        ex, yc, steps = _block_modes(_series(next(blocks)), centre, local)
         exponents[c] = ex
-        y[:, c[:, None], c[None, :]] = yc
+        psi[:, :, c] = psi[:, :, c] @ yc
         substeps = max(substeps, steps)
-    psi = v @ (np.eye(n) + s_t) @ y
     residual = _floquet_residual(a, psi, exponents)
     if not residual <= RESIDUAL_TOL:
         raise DecouplingError(
@@ -520,14 +763,18 @@ def _floquet_residual(a: np.ndarray, psi: np.ndarray, exponents: np.ndarray) -> 
     M = psi.shape[0]
     K = a.shape[0] // 2
     q = np.fft.fftfreq(M, 1.0 / M)
-    dpsi = _samples(_series(psi) * (1j * q)[:, None, None])
-    ks = np.arange(-K, K + 1)
-    a_fft = np.zeros((M, *a.shape[1:]), dtype=complex)
-    a_fft[ks % M] = a
-    a_t = _samples(a_fft)
-    a_psi = a_t @ psi
-    res = dpsi - a_psi + psi * exponents[None, None, :]
+    dpsi = np.fft.fft(psi, axis=0)
+    dpsi *= (1j * q)[:, None, None]
+    dpsi = np.fft.ifft(dpsi, axis=0)
+    # A(t) is real: from its harmonics 0..K by a real inverse FFT, and times Psi as a
+    # real matrix times Psi's real and imaginary parts side by side (a view)
+    half = np.zeros((M // 2 + 1, *a.shape[1:]), dtype=complex)
+    half[: K + 1] = a[K:]
+    a_t = np.fft.irfft(half, n=M, axis=0) * M
+    a_psi = (a_t @ np.ascontiguousarray(psi).view(np.float64)).view(complex)
+    dpsi -= a_psi
+    dpsi += psi * exponents[None, None, :]  # the residual
     # per column, relative to that mode's own scale |A psi_j| + |lambda_j psi_j|: the
     # fast modes' large |A| must not hide an error of the slow ones
     scale = np.abs(a_psi).max(axis=(0, 1)) + np.abs(exponents) * np.abs(psi).max(axis=(0, 1))
-    return float((np.abs(res).max(axis=(0, 1)) / scale).max())
+    return float((np.abs(dpsi).max(axis=(0, 1)) / scale).max())
