@@ -67,6 +67,7 @@ import scipy.sparse.csgraph
 
 from rotorrandom.errors import ConvergenceError
 from rotorrandom.periodic.expm import pade_expm
+from rotorrandom.periodic.propagation import GAUSS_NODES_6, sixth_order_exponent
 from rotorrandom.threads import one_blas_thread
 
 __all__ = [
@@ -498,24 +499,14 @@ def _scalar_modes(d_t: np.ndarray) -> tuple[complex, np.ndarray]:
     return exponent, np.exp(_samples(integral))
 
 
-#: Gauss-Legendre nodes of the sixth-order Magnus step (fractions of the sub-step).
-_GAUSS3 = (0.5 - math.sqrt(15.0) / 10.0, 0.5, 0.5 + math.sqrt(15.0) / 10.0)
-
-
-def _commutator(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    return x @ y - y @ x
-
-
 def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray:
     """Sixth-order Magnus maps of the M grid intervals, ``per`` sub-steps each.
 
     The step of Blanes, Casas, Oteo & Ros (2009), "The Magnus expansion and some of
     its applications", *Phys. Rep.* 470, eq. (257), from the block at the three
-    Gauss-Legendre nodes of the sub-step::
-
-        a1 = h A_2,  a2 = sqrt(15) h (A_3 - A_1) / 3,  a3 = 10 h (A_3 - 2 A_2 + A_1) / 3,
-        C1 = [a1, a2],  C2 = -[a1, 2 a3 + C1] / 60,
-        Omega = a1 + a3 / 12 + [-20 a1 - a3 + C1, a2 + C2] / 240.
+    Gauss-Legendre nodes of the sub-step
+    (:func:`~rotorrandom.periodic.propagation.sixth_order_exponent`, the exponent the
+    time-varying step maps use, here without a noise block).
 
     The block at the nodes of sub-step s of every interval at once is an inverse
     FFT of its harmonics times ``exp(i q (s + c) h)``; the sub-steps are applied in
@@ -540,15 +531,9 @@ def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray
             return np.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
 
     maps = np.broadcast_to(np.eye(m, dtype=float if real else complex), (M, m, m)).copy()
-    r15 = math.sqrt(15.0)
     for step in range(per):
-        a_1, a_2, a_3 = (at((step + c) * h) for c in _GAUSS3)
-        x1 = h * a_2
-        x2 = (r15 * h / 3.0) * (a_3 - a_1)
-        x3 = (10.0 * h / 3.0) * (a_3 - 2.0 * a_2 + a_1)
-        c1 = _commutator(x1, x2)
-        c2 = -_commutator(x1, 2.0 * x3 + c1) / 60.0
-        omega = x1 + x3 / 12.0 + _commutator(-20.0 * x1 - x3 + c1, x2 + c2) / 240.0
+        nodes = [(at((step + c) * h), None) for c in GAUSS_NODES_6]
+        omega, _ = sixth_order_exponent(*nodes, h)
         maps = pade_expm(omega) @ maps  # batched at every order (small norms)
     return maps
 

@@ -53,6 +53,7 @@ if TYPE_CHECKING:
     from rotorrandom.periodic.system import PeriodicSystem
 
 __all__ = [
+    "GAUSS_NODES_6",
     "IntervalMaps",
     "compose",
     "default_substeps_per_rev",
@@ -60,6 +61,7 @@ __all__ = [
     "prefix_sequence",
     "reduce_products",
     "reduce_sequence",
+    "sixth_order_exponent",
     "starting_substeps_per_rev",
     "substep_maps",
 ]
@@ -352,8 +354,8 @@ def _balancing(*samples: np.ndarray) -> np.ndarray:
 
 
 _R15 = math.sqrt(15.0) / 10.0
-#: Gauss-Legendre nodes of the sixth-order Magnus exponent.
-_NODES6 = (0.5 - _R15, 0.5, 0.5 + _R15)
+#: Gauss-Legendre nodes of the sixth-order Magnus exponent (fractions of the sub-step).
+GAUSS_NODES_6 = (0.5 - _R15, 0.5, 0.5 + _R15)
 
 #: An augmented Magnus term ``[[F, G], [0, -F^T]]`` held by its blocks (F, G); G None
 #: without noise.
@@ -438,7 +440,7 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
     h = (t_stop - t_start) / substeps
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
     n = system.n_states
-    nodes = base[None] + np.asarray(_NODES6)[:, None, None] * h[None, :, None]
+    nodes = base[None] + np.asarray(GAUSS_NODES_6)[:, None, None] * h[None, :, None]
     a_all, b_all, _, _ = system.matrices(nodes)  # one evaluation for the three nodes
     a_all = a_all.reshape(3, *base.shape, n, n)
     b_all = b_all.reshape(3, *base.shape, n, -1)
