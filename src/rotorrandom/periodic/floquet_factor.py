@@ -721,6 +721,20 @@ def _series(coefficients: np.ndarray, t: np.ndarray) -> np.ndarray:
     return np.tensordot(phase, coefficients, axes=(1, 0))
 
 
+def _uniform_series(coefficients: np.ndarray, count: int) -> np.ndarray:
+    """:func:`_series` at the azimuths ``2 pi k / count``, k = 0..count-1, by one FFT.
+
+    ``exp(i r t_k) = exp(i (r mod count) t_k)`` on that grid, so the samples are
+    ``count`` times the inverse DFT of the coefficients summed into their bins
+    ``r mod count``: exact for any count, O(count log count) per entry against
+    O(count L) for the direct sum.
+    """
+    L = coefficients.shape[0] // 2
+    bins = np.zeros((count, *coefficients.shape[1:]), dtype=complex)
+    np.add.at(bins, np.arange(-L, L + 1) % count, coefficients)
+    return np.fft.ifft(bins, axis=0) * count
+
+
 @one_blas_thread()
 def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> FloquetCovariance:
     """Periodic state and output covariance under unit white noise, ``P = Psi Z Psi^H``.
@@ -754,20 +768,18 @@ def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> Flo
     psi_k, half = _psi_series(modal.factors, tol)
     M = modal.factors.samples
 
-    def at(times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        z_t = _series(z, times)
-        psi_t = _series(psi_k, times)
+    def at(series: Any) -> tuple[np.ndarray, np.ndarray]:
+        z_t, psi_t, c_t = series(z), series(psi_k), series(c)
         state = (psi_t @ z_t @ np.conj(np.swapaxes(psi_t, 1, 2))).real
-        c_t = _series(c, times)
         output = (c_t @ z_t @ np.conj(np.swapaxes(c_t, 1, 2))).real
         return 0.5 * (state + np.swapaxes(state, 1, 2)), 0.5 * (output + np.swapaxes(output, 1, 2))
 
-    state, output = at(t)
-    # time averages: P has harmonics up to 2 half + 2L, C P C^T up to 4L; a uniform grid
-    # of more points than twice the highest harmonic averages them exactly
-    grid_count = 2 * (2 * half + 2 * L) + 1
-    grid = 2 * np.pi * np.arange(grid_count) / grid_count
-    grid_state, grid_output = at(grid)
+    state, output = at(lambda x: _series(x, t))
+    # time averages: P has harmonics up to D = 2 half + 2L, C P C^T up to 4L; the mean
+    # of a trigonometric polynomial of degree D over D + 1 uniform points is exact (a
+    # harmonic k aliases onto 0 only when count divides k, and 0 < |k| <= D < count)
+    grid_count = 2 * half + 2 * L + 1
+    grid_state, grid_output = at(lambda x: _uniform_series(x, grid_count))
     mean_output = np.diagonal(grid_output, axis1=1, axis2=2).mean(axis=0)
     return FloquetCovariance(state, output, grid_state.mean(axis=0), mean_output, L, M)
 
