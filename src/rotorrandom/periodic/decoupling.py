@@ -113,7 +113,8 @@ _TAIL = 1e-26
 #: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this.
 _STEP_NORM = 0.25
 #: Largest change of a block's interval maps between sub-step counts h and h/2 that is
-#: accepted (the Richardson-extrapolated maps are then about 16x closer).
+#: accepted (the step is sixth order: the Richardson-extrapolated maps are then about
+#: 64x closer).
 BLOCK_RTOL = 1e-12
 #: Largest number of sub-steps per grid interval of a block.
 _MAX_PER = 256
