@@ -575,22 +575,30 @@ def white_noise_psd(
     return out + np.conj(np.swapaxes(out, 1, 2))
 
 
-def _noise_poles(b: np.ndarray, s0: np.ndarray, lam: np.ndarray, L: int) -> np.ndarray:
-    """``Z_q = G_q / (i q - conj(lambda_j) - lambda_l)``, q = -2L..2L: (4L+1, n, n).
+def _lagged_products(left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """``sum_r left_r right_{r+q}^T`` for q = -2L..2L over the r with both r and r + q
+    in -L..L: (4L+1, n, n) from two (2L+1, n, m) series.
 
-    ``G_q = sum_r conj(b~_r) S0 b~_{r+q}^T`` over the r with both r and r + q in
-    -L..L: one matrix product per q over the stacked (r, input) axis, a contiguous
-    column range of each factor.
+    One matrix product per q over the stacked (r, input) axis, each factor's r range a
+    contiguous column range.
     """
-    S, n, m = b.shape
-    left = (np.conj(b) @ s0).transpose(1, 0, 2).reshape(n, S * m)  # column r m + i
-    right = b.transpose(1, 0, 2).reshape(n, S * m)
-    g = np.zeros((4 * L + 1, n, n), dtype=complex)
+    S, n, m = left.shape
+    L = S // 2
+    lhs = left.transpose(1, 0, 2).reshape(n, S * m)  # column r m + i
+    rhs = right.transpose(1, 0, 2).reshape(n, S * m)
+    out = np.zeros((4 * L + 1, n, n), dtype=complex)
     for q in range(-2 * L, 2 * L + 1):
         lo, hi = max(-L, -L - q), min(L, L - q)  # r in lo..hi
         if lo <= hi:
             a, z = (lo + L) * m, (hi + L + 1) * m
-            g[q + 2 * L] = left[:, a:z] @ right[:, a + q * m:z + q * m].T
+            out[q + 2 * L] = lhs[:, a:z] @ rhs[:, a + q * m:z + q * m].T
+    return out
+
+
+def _noise_poles(b: np.ndarray, s0: np.ndarray, lam: np.ndarray, L: int) -> np.ndarray:
+    """``Z_q = G_q / (i q - conj(lambda_j) - lambda_l)``, q = -2L..2L: (4L+1, n, n),
+    ``G_q = sum_r conj(b~_r) S0 b~_{r+q}^T`` (:func:`_lagged_products`)."""
+    g = _lagged_products(np.conj(b) @ s0, b)
     qs = np.arange(-2 * L, 2 * L + 1)
     return g / (1j * qs[:, None, None] - np.conj(lam)[None, :, None] - lam[None, None, :])
 
@@ -640,16 +648,14 @@ class FloquetCovariance(NamedTuple):
 
 
 def _noise_harmonics(modal: ModalCoefficients) -> tuple[np.ndarray, np.ndarray]:
-    """Harmonics q = -2L..2L of ``b~ b~^H``: ``H_q = sum_r b~_r b~_{r-q}^H``."""
+    """Harmonics q = -2L..2L of ``b~ b~^H``: ``H_q = sum_r b~_r b~_{r-q}^H``.
+
+    With u = r - q, ``H_q = (sum_u conj(b~_u) b~_{u+q}^T)^T``: the transposed
+    :func:`_lagged_products` of ``conj(b~)`` and ``b~``.
+    """
     L, b = modal.harmonics, modal.b
-    n = b.shape[1]
     qs = np.arange(-2 * L, 2 * L + 1)
-    h = np.zeros((qs.size, n, n), dtype=complex)
-    for q in qs:
-        lo, hi = max(-L, -L + q), min(L, L + q)
-        r = np.arange(lo, hi + 1) + L
-        h[q + 2 * L] = np.einsum("rjm,rlm->jl", b[r], np.conj(b[r - q]))
-    return qs, h
+    return qs, np.swapaxes(_lagged_products(np.conj(b), b), 1, 2)
 
 
 def _psi_series(factors: FloquetFactors, tol: float) -> tuple[np.ndarray, int]:
