@@ -220,14 +220,15 @@ def _join_band(
     joined: np.ndarray, lam: np.ndarray, clusters: list[np.ndarray],
     pair: tuple[int, int], partner: np.ndarray,
 ) -> None:
-    """Join the diverging pair's clusters, widened to twice their frequency band.
+    """Join the diverging pair's clusters, widened to :data:`_WIDENING` times their band.
 
     The two clusters of the pair (and their conjugates) become one, with every mode
-    whose frequency lies within twice the half-span of the joined cluster's
-    frequencies from its centre: a divergence of the low modes' cluster at the next
-    mode up (the blade at mu = 0.8, where reverse flow couples the low modes up to
-    about 60/rev) is resolved in two widenings instead of one merge per mode pair;
-    two fast modes that meet join alone (their band is their own).
+    whose frequency lies within :data:`_WIDENING` (1.5) times the half-span of the
+    joined cluster's frequencies from its centre: a divergence of the low modes'
+    cluster at the next mode up (the blade at mu = 0.8, where reverse flow couples
+    the low modes up to about 60/rev) is resolved in a few widenings (4 at 20
+    elements) instead of one merge per mode pair; two fast modes that meet join
+    alone (their band is their own).
     """
     i, j = pair
     members = np.concatenate([c for c in clusters if np.isin(c, [i, j]).any()])

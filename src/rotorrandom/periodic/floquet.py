@@ -258,9 +258,9 @@ def stability(system: Any, multipliers: Any = None, exponents: Any = None) -> St
     # shift-invert route starts small and shows its own convergence: the value at N
     # and at the smaller truncation N - N / 4 must agree to the same tolerance
     N, full = _start_harmonics(system)
+    route_at = None if full else False  # by size, or shift-invert throughout
     while True:
         try:
-            route_at = None if full else False  # by size, or shift-invert throughout
             rate_h, route = _hill_rate(system, dominant, N, route_at)
             if route == "shift-invert" and np.isfinite(rate_h) and np.isfinite(rate_m):
                 coarse, _ = _hill_rate(system, dominant, N - N // 4, route_at)

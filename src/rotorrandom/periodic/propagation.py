@@ -331,16 +331,28 @@ def substep_maps(
     top_right = 0.5 * hh * (b1 @ b1t + b2 @ b2t) + _COMM * hh**2 * (
         cross + np.swapaxes(cross, -1, -2))
     if structured:
-        phi, corner = van_loan_expm(top_left, top_right)
-        phi = phi * scale[:, None] / scale
-        corner = corner * scale[:, None] * scale
-    else:
-        aug = np.zeros((*shape, 2 * n, 2 * n))
-        aug[..., :n, :n] = top_left
-        aug[..., :n, n:] = top_right
-        aug[..., n:, n:] = -np.swapaxes(top_left, -1, -2)
-        e = expm_batched(aug)
-        phi, corner = e[..., :n, :n], e[..., :n, n:]
+        return _balanced_van_loan(top_left, top_right, scale)
+    aug = np.zeros((*shape, 2 * n, 2 * n))
+    aug[..., :n, :n] = top_left
+    aug[..., :n, n:] = top_right
+    aug[..., n:, n:] = -np.swapaxes(top_left, -1, -2)
+    e = expm_batched(aug)
+    return _noise_from_corner(e[..., :n, :n], e[..., :n, n:])
+
+
+def _balanced_van_loan(top_left: np.ndarray, top_right: np.ndarray, scale: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """Phi and Q of a sub-step from its balanced augmented exponent's blocks.
+
+    Van Loan's exponential on the blocks (:func:`~rotorrandom.periodic.expm.van_loan_expm`),
+    then the balancing ``x = D z`` undone: ``Phi = D Phi_z D^-1``, ``Q = D Q_z D``.
+    """
+    phi, corner = van_loan_expm(top_left, top_right)
+    return _noise_from_corner(phi * scale[:, None] / scale, corner * scale[:, None] * scale)
+
+
+def _noise_from_corner(phi: np.ndarray, corner: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(Phi, Q)`` with ``Q = E_12 Phi^T`` (Van Loan 1978), symmetrised against rounding."""
     q = corner @ np.swapaxes(phi, -1, -2)
     return phi, 0.5 * (q + np.swapaxes(q, -1, -2))
 
@@ -454,11 +466,8 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
     top_left, top_right = sixth_order_exponent(*pairs, h[:, None, None, None])
     if not noise:
         return scale[:, None] * expm_batched(top_left) / scale, None
-    phi, corner = van_loan_expm(top_left, 0.5 * (top_right + np.swapaxes(top_right, -1, -2)))
-    phi = phi * scale[:, None] / scale
-    corner = corner * scale[:, None] * scale
-    q = corner @ np.swapaxes(phi, -1, -2)
-    return phi, 0.5 * (q + np.swapaxes(q, -1, -2))
+    return _balanced_van_loan(top_left, 0.5 * (top_right + np.swapaxes(top_right, -1, -2)),
+                              scale)
 
 
 def _reduced_maps(system, t_start, t_stop, substeps, noise, order: MagnusOrder = 4):
