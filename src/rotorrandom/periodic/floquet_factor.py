@@ -627,8 +627,8 @@ class FloquetCovariance(NamedTuple):
     ----------
     state : ndarray (nt, n, n)
         ``P(t)`` at the requested azimuths.
-    output : ndarray (nt, p, p)
-        ``C P C^T`` there.
+    output : ndarray (nt, p, p) or None
+        ``C P C^T`` there (None when not asked for).
     mean_state : ndarray (n, n)
         The time average of P (exact: a grid finer than the product's harmonics).
     mean_output_variance : ndarray (p,)
@@ -737,12 +737,29 @@ def _uniform_series(coefficients: np.ndarray, count: int) -> np.ndarray:
     """
     L = coefficients.shape[0] // 2
     bins = np.zeros((count, *coefficients.shape[1:]), dtype=complex)
-    np.add.at(bins, np.arange(-L, L + 1) % count, coefficients)
+    index = np.arange(-L, L + 1) % count
+    if count >= coefficients.shape[0]:  # distinct bins: a plain assignment
+        bins[index] = coefficients
+    else:
+        np.add.at(bins, index, coefficients)
     return np.fft.ifft(bins, axis=0) * count
 
 
+def _hermitian_product(left: np.ndarray, middle: np.ndarray) -> np.ndarray:
+    """The real symmetric part of ``left @ middle @ left^H`` for Hermitian ``middle`` stacks.
+
+    ``Re(X L^H) = Re(X) Re(L)^T + Im(X) Im(L)^T`` with ``X = L M``: one complex and
+    two real products where the full complex product takes two complex ones (the
+    covariance of a real system is real; its imaginary part is rounding).
+    """
+    x = left @ middle
+    out = x.real @ np.swapaxes(left.real, 1, 2) + x.imag @ np.swapaxes(left.imag, 1, 2)
+    return 0.5 * (out + np.swapaxes(out, 1, 2))
+
+
 @one_blas_thread()
-def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> FloquetCovariance:
+def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL, *,
+                       outputs: bool = True) -> FloquetCovariance:
     """Periodic state and output covariance under unit white noise, ``P = Psi Z Psi^H``.
 
     In the Floquet coordinates ``z' = Lambda z + b~ w`` the periodic Lyapunov
@@ -760,6 +777,9 @@ def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> Flo
         Azimuths [rad] at which P is reported.
     tol : float
         Dropped tail of the modal series.
+    outputs : bool
+        Also ``C P C^T`` at the azimuths (default); without, ``output`` is None
+        (a caller that forms it from P, as :func:`rotorrandom.periodic.covariance`).
 
     Returns
     -------
@@ -774,20 +794,19 @@ def floquet_covariance(system: Any, azimuth: Any, tol: float = MODAL_TOL) -> Flo
     psi_k, half = _psi_series(modal.factors, tol)
     M = modal.factors.samples
 
-    def at(series: Any) -> tuple[np.ndarray, np.ndarray]:
-        z_t, psi_t, c_t = series(z), series(psi_k), series(c)
-        state = (psi_t @ z_t @ np.conj(np.swapaxes(psi_t, 1, 2))).real
-        output = (c_t @ z_t @ np.conj(np.swapaxes(c_t, 1, 2))).real
-        return 0.5 * (state + np.swapaxes(state, 1, 2)), 0.5 * (output + np.swapaxes(output, 1, 2))
-
-    state, output = at(lambda x: _series(x, t))
+    z_t = _series(z, t)
+    state = _hermitian_product(_series(psi_k, t), z_t)
+    output = _hermitian_product(_series(c, t), z_t) if outputs else None
     # time averages: P has harmonics up to D = 2 half + 2L, C P C^T up to 4L; the mean
     # of a trigonometric polynomial of degree D over D + 1 uniform points is exact (a
-    # harmonic k aliases onto 0 only when count divides k, and 0 < |k| <= D < count)
+    # harmonic k aliases onto 0 only when count divides k, and 0 < |k| <= D < count);
+    # of C P C^T only the diagonal, sum_ij c_pi Z_ij conj(c_pj)
     grid_count = 2 * half + 2 * L + 1
-    grid_state, grid_output = at(lambda x: _uniform_series(x, grid_count))
-    mean_output = np.diagonal(grid_output, axis1=1, axis2=2).mean(axis=0)
-    return FloquetCovariance(state, output, grid_state.mean(axis=0), mean_output, L, M)
+    z_grid = _uniform_series(z, grid_count)
+    mean_state = _hermitian_product(_uniform_series(psi_k, grid_count), z_grid).mean(axis=0)
+    c_grid = _uniform_series(c, grid_count)
+    mean_output = np.einsum("tpi,tpi->p", c_grid @ z_grid, c_grid.conj()).real / grid_count
+    return FloquetCovariance(state, output, mean_state, mean_output, L, M)
 
 
 def transfer_functions(system: Any, nu: np.ndarray, harmonics: int,

@@ -228,7 +228,7 @@ def _floquet_covariance(system: Any, azimuth: Any, steps: int) -> xr.Dataset:
     factors = floquet_factors(system)
     require_confirmed_stable(system, factors.multipliers, factors.exponents)
     t = 2 * np.pi * np.arange(steps) / steps if azimuth is None else _azimuths(azimuth)
-    result = floquet_covariance(system, t)
+    result = floquet_covariance(system, t, outputs=False)  # C P C^T from P below
     _, _, c_t, _ = system.matrices(t)
     attrs = {
         "covariance_method": "floquet",
