@@ -15,7 +15,11 @@ from rotorrandom.cases.bending import load_blade_case
 from rotorrandom.errors import InputError
 from rotorrandom.flapping.manoeuvre import Schedule
 from rotorrandom.periodic import covariance
-from rotorrandom.periodic.time_varying import periodic_covariance_at, propagate_covariance
+from rotorrandom.periodic.time_varying import (
+    periodic_covariance_at,
+    periodic_covariances,
+    propagate_covariance,
+)
 from rotorrandom.simulation.manoeuvre import simulate_manoeuvre
 
 
@@ -34,9 +38,9 @@ def test_frozen_forward_flight_equals_the_azimuth_time_model(blade):
     """mu = 0.2 without reverse flow, 10 elements: RMS joint moments and tip deflection
     of the 8-mode physical-time model against the full 20-state azimuth-time
     forward-flight system with the gust filter in series (spectral periodic
-    Lyapunov). The 2 discarded modes' quasi-static share is the difference (with 6 of
-    10 modes it was 1.2 % at the inner joint; at 20 elements 6 modes give 5e-4);
-    tolerance 2e-3 on the moments, 1e-4 on the tip deflection."""
+    Lyapunov). The 2 discarded modes are the difference: measured with mode
+    acceleration (the default outputs) 4.2e-4 on the moments (Galerkin 1.2e-3) and
+    8.7e-8 on the tip deflection; tolerance 1e-3 and 1e-6."""
     shape, gust, model = blade
     omega = float(model.rotor_speed)
     schedule = _held(model, shape.tip_radius, 0.2)
@@ -51,8 +55,8 @@ def test_frozen_forward_flight_equals_the_azimuth_time_model(blade):
     exact = np.sqrt(variance.values[0])
     moments = exact[m:]
     big = moments > 1e-6 * moments.max()  # the hinge's zero moment left out
-    np.testing.assert_allclose(mine[:-1][big], moments[big], rtol=2e-3)
-    assert mine[-1] == pytest.approx(exact[m - 1], rel=1e-4)
+    np.testing.assert_allclose(mine[:-1][big], moments[big], rtol=1e-3)
+    assert mine[-1] == pytest.approx(exact[m - 1], rel=1e-6)
 
 
 @pytest.mark.slow
@@ -87,6 +91,115 @@ def test_blade_manoeuvre_bad_inputs(blade):
         blade_manoeuvre_system(model, schedule, gust, reverse_flow="yes")
     with pytest.raises(InputError, match="schedule"):
         blade_manoeuvre_system(model, None, gust)
+    with pytest.raises(InputError, match="mode_acceleration"):
+        blade_manoeuvre_system(model, schedule, gust, mode_acceleration="yes")
+    with pytest.raises(InputError, match="strictly proper"):
+        blade_manoeuvre_system(model, schedule, None, mode_acceleration=True)
+
+
+def test_mode_acceleration_gives_the_static_deflection_exactly(blade):
+    """Closed form: the system frozen at an instant where psi = 90 deg (V cos psi = 0,
+    so no aerodynamic stiffness, and U_T = Omega x + V not proportional to x, so the
+    load bends the blade) under a constant gust: its reduced steady state read through
+    the mode-acceleration outputs is the full model's static solution ``y = K_s^-1 b w``
+    (moments and tip deflection) with any number of modes, at the modes' own rotor
+    speed and at 60 % of it (where the modes are no longer the stiffness's own); the
+    Galerkin outputs are not (so the check can fail). Tolerance 1e-9 of the largest
+    output of each kind: the pencil's flexibilities span about 8 decades (K_e is
+    singular at the hinge, K_c is not)."""
+    from rotorrandom.blade.manoeuvre import _stiffness_parts
+
+    shape, gust, model = blade
+    omega, airspeed = float(model.rotor_speed), 30.0
+    k_e, k_c = _stiffness_parts(model)
+    x = np.asarray(model.positions, dtype=float)
+    q = model.lift_slope * np.asarray(model.chord, dtype=float) * model.air_density \
+        * np.asarray(model.lengths, dtype=float) / 2
+    rows = np.vstack([np.asarray(model.moment_matrix, dtype=float), np.eye(x.size)[-1]])
+    for speed in (omega, 0.6 * omega):
+        schedule = Schedule([0.0, 10.0], [speed, speed], [airspeed] * 2, shape.tip_radius)
+        psi0 = float(schedule.azimuth(np.array([0.0]))[0])
+        t = np.array([((np.pi / 2 - psi0) % (2 * np.pi)) / speed])
+        exact = rows @ np.linalg.solve(k_e + speed**2 * k_c, q * (speed * x + airspeed))
+        for modes, acceleration in ((3, True), (6, True), (3, False)):
+            system = blade_manoeuvre_system(model, schedule, gust, modes=modes,
+                                            mode_acceleration=acceleration)
+            a, _, c, _ = system.matrices(t)
+            n_blade, gust_state = 2 * modes, _unit_gust_state(gust)
+            steady = np.linalg.solve(a[0, :n_blade, :n_blade],
+                                     -a[0, :n_blade, n_blade:] @ gust_state)
+            got = c[0, :, :n_blade] @ steady + c[0, :, n_blade:] @ gust_state
+            kinds = (slice(0, -1), slice(-1, None))  # moments [N m], tip deflection [m]
+            if acceleration:
+                for kind in kinds:
+                    np.testing.assert_allclose(got[kind], exact[kind], rtol=0,
+                                               atol=1e-9 * np.abs(exact[kind]).max())
+            else:
+                assert np.abs(got[:-1] - exact[:-1]).max() > 1e-3 * np.abs(exact[:-1]).max()
+
+
+def _unit_gust_state(gust):
+    """A gust-filter state whose output c_f z is a gust velocity of 1 m/s."""
+    from rotorrandom.flapping.manoeuvre import shaping_filter_in_time
+
+    c_f = shaping_filter_in_time(gust).c[0]
+    return c_f / (c_f @ c_f)
+
+
+def test_mode_acceleration_with_all_modes_is_the_galerkin_model(blade):
+    """With every mode kept the residual flexibility vanishes: the same RMS outputs,
+    frozen at the start (measured 5e-10 at 20 elements; the pencil's 8 decades of
+    flexibility multiply the rounding of I - M Phi Phi^T); tolerance 1e-7."""
+    shape, gust, model = blade
+    omega = float(model.rotor_speed)
+    schedule = _held(model, shape.tip_radius, 0.2)
+    period = 2 * np.pi / omega
+    rms = []
+    for acceleration in (True, False):
+        system = blade_manoeuvre_system(model, schedule, gust, modes=model.elements,
+                                        mode_acceleration=acceleration)
+        state = periodic_covariance_at(system, 0.0, period)
+        _, _, c, _ = system.matrices(np.array([0.0, 0.3 * period]))
+        rms.append(np.sqrt(np.einsum("tpi,ij,tpj->tp", c, state, c)))
+    np.testing.assert_allclose(rms[0], rms[1], rtol=1e-7)
+
+
+def test_six_modes_on_the_packaged_run_down_within_their_stated_error():
+    """The packaged run-down (20 elements, Dryden gust, reverse flow) frozen at its
+    start: RMS joint moments and tip deflection of 6 modes against all 20 (the model
+    exact), the variances averaged over 16 instants of the revolution. Measured (the
+    module docstring's numbers), mode acceleration: median joint 1.9e-4, largest
+    5.3e-3, the largest moment's joint 1.9e-4, tip 6.7e-7; Galerkin: 2.2e-2, 0.17,
+    1.4e-2, 3.9e-6. Bounds 1.5x the measured values of mode acceleration, and it at
+    least 10x better than Galerkin at the median joint."""
+    schema = load_blade_case("run-down")
+    built = schema.build()
+    model = built.blade.discretize(20)
+    schedule = schema.schedule.build(built.blade.tip_radius)
+    held = schedule.frozen_at(schedule.start)
+    period = float(held.time[1] - held.time[0])
+    instants = schedule.start + period * np.arange(16) / 16
+
+    def variance(modes, acceleration, states=None):
+        system = blade_manoeuvre_system(model, held, built.gust_spectrum, modes=modes,
+                                        mode_acceleration=acceleration)
+        if states is None:
+            states = periodic_covariances(system, schedule.start, period, 16)
+        c = system.matrices(instants)[2]
+        return np.einsum("tpi,tij,tpj->p", c, states, c)[1:] / 16, states  # hinge left out
+
+    exact = np.sqrt(variance(20, False)[0])
+    galerkin, states = variance(6, False)
+    accelerated, _ = variance(6, True, states)
+    error = {name: np.abs(np.sqrt(v) / exact - 1)
+             for name, v in (("galerkin", galerkin), ("accelerated", accelerated))}
+    top = int(np.argmax(exact[:-1]))
+    ma = error["accelerated"]
+    assert np.median(ma[:-1]) < 1.5 * 1.9e-4
+    assert ma[:-1].max() < 1.5 * 5.3e-3
+    assert ma[top] < 1.5 * 1.9e-4
+    assert ma[-1] < 1.5 * 6.7e-7
+    assert np.median(ma[:-1]) < np.median(error["galerkin"][:-1]) / 10
 
 
 def test_a_stopped_hinged_blade_is_refused(blade):
@@ -113,15 +226,18 @@ def test_blade_run_down_evolutionary_spectrum_against_the_propagation(blade):
     radius = shape.tip_radius
     schedule = Schedule([0.0, 0.5, 3.5], [omega, omega, 0.6 * omega], [20.0] * 3, radius)
     held = Schedule([0.0, 2 * np.pi / omega], [omega, omega], [20.0, 20.0], radius)
-    start = periodic_covariance_at(blade_manoeuvre_system(model, held, gust, modes=4), 0.0,
+    # the Galerkin outputs: with the gust velocity itself as input (no filter) the
+    # mode-acceleration outputs would feed the white noise through
+    galerkin = {"modes": 4, "mode_acceleration": False}
+    start = periodic_covariance_at(blade_manoeuvre_system(model, held, gust, **galerkin), 0.0,
                                    2 * np.pi / omega)
     times = np.array([0.5, 2.0, 3.5])
     grid = np.linspace(0.0, 3.5, 701)
-    exact = propagate_covariance(blade_manoeuvre_system(model, schedule, gust, modes=4),
+    exact = propagate_covariance(blade_manoeuvre_system(model, schedule, gust, **galerkin),
                                  start, grid)["output_variance"].values[[100, 400, 700]]
     run_in = schedule.held_before(4.0)
     frequencies = np.linspace(0.0, 200.0, 2001)
-    spectrum = evolutionary_spectrum(blade_manoeuvre_system(model, run_in, None, modes=4),
+    spectrum = evolutionary_spectrum(blade_manoeuvre_system(model, run_in, None, **galerkin),
                                      gust, frequencies, times, start=run_in.start)
     joint = int(np.argmax(exact[0, :-1]))
     integral = 2 * np.trapezoid(spectrum["psd"].values[:, :, joint], frequencies, axis=1)

@@ -19,10 +19,36 @@ trailing edge produces lift from the same |U_T| U_P); with
 The elastic modes above the first few are stiff (the 20-element articulated
 blade's highest at 2300/rev), so the blade is projected on its first N normal
 modes at the schedule's first rotor speed (y = Phi eta, Galerkin), the standard
-modal reduction of the forward-flight path; the projection error is measured
-against more modes in the tests. States ``[eta, eta_t, z]`` (z the gust filter),
-outputs the joint bending moments ``moment_matrix @ Phi eta`` [N m] and the tip
-deflection [m].
+modal reduction of the forward-flight path. States ``[eta, eta_t, z]`` (z the gust
+filter), outputs the joint bending moments [N m] and the tip deflection [m].
+
+The outputs take the discarded modes' quasi-static response (mode acceleration,
+Craig & Kurdila 2006, *Fundamentals of Structural Dynamics*, sec. 14.3; the
+forward-flight path's :func:`~rotorrandom.blade.forward_flight._static_correction`
+in physical time): from the equation of motion ``y = K_s^-1 (f - M y_tt)`` with
+the structural stiffness ``K_s(t) = K_e + Omega^2 K_c``, the aerodynamic and gust
+force ``f = b w - C y_t - K_a y`` on the retained motion and ``M Phi eta_tt`` from
+the reduced equation,
+
+    y = K_s^-1 M Phi k_s(t) eta + R(t) f,    R = K_s^-1 (I - M Phi Phi^T),
+
+with ``k_s = Phi^T K_s Phi``: the Galerkin ``Phi eta`` when Omega is the modes'
+own speed (then ``K_s^-1 M Phi = Phi nu^-2``), exactly, and with all modes kept.
+``K_s^-1`` comes from the pencil ``(K_e, K_c)`` (``K_c`` is positive definite),
+``K_s^-1 = V diag(1 / (mu_i + Omega^2)) V^T``, so C(t) costs one small product per
+reporting time; it is evaluated there only (``TimeVaryingSystem(outputs=...)``).
+Measured (RMS joint moments and tip deflection of 6 modes against all 20, the
+variances averaged over 16 instants of the revolution, the schedule frozen there):
+the packaged run-down (Dryden gust of scale 150 m at 20 m/s, reverse flow) at t =
+0, 20, 38 s, the median joint's error 2.2e-2, 8.6e-3, 4.8e-3 Galerkin against
+1.9e-4, 6.9e-5, 5.5e-4 with mode acceleration, the largest 0.17, 0.083, 0.11 (the
+joint next to the hinge) against 5.3e-3, 2.4e-3, 2.4e-2 (the outermost joint), at
+the joint of the largest moment 1.4e-2, 8.8e-3, 4.9e-3 against 1.9e-4, 4.4e-5,
+7.2e-4; the articulated case's first-order gust at mu = 0.3, the median 3.9e-3
+against 4.5e-4 and the largest 0.20 against 2.6e-2; the tip deflection 4e-6 ..
+3e-5 against 7e-7 .. 2e-5. What is left is mostly the discarded modes' resonant
+response at the outer joints, the forward-flight path's second correction
+(:func:`~rotorrandom.blade.forward_flight._resonant_correction`), not made here.
 """
 
 from __future__ import annotations
@@ -30,6 +56,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+import scipy.linalg
 
 from rotorrandom.blade.modes import MODES
 from rotorrandom.errors import InputError
@@ -54,6 +81,7 @@ def blade_manoeuvre_system(
     *,
     modes: int = 6,
     reverse_flow: bool = True,
+    mode_acceleration: bool = True,
 ) -> TimeVaryingSystem:
     """The blade through a schedule in N normal modes, gust filter in series (module docstring).
 
@@ -72,6 +100,13 @@ def blade_manoeuvre_system(
         Normal modes kept (:data:`~rotorrandom.blade.modes.MODES`).
     reverse_flow : bool
         |U_T| (strip theory with reverse flow) or U_T.
+    mode_acceleration : bool
+        The outputs with the discarded modes' quasi-static response (default; module
+        docstring), or the Galerkin ``Phi eta``. Needs a strictly proper
+        gust filter (no feed-through of the white noise into the gust). The two share
+        A and B, so one propagated state covariance gives both readings
+        (:func:`rotorrandom.studies.manoeuvre.manoeuvre_study` checks both against
+        all modes at the start and reports the closer).
 
     Returns
     -------
@@ -100,7 +135,16 @@ def blade_manoeuvre_system(
         )
     if not isinstance(reverse_flow, bool):
         raise InputError(f"reverse_flow = {reverse_flow!r}: allowed is True or False")
+    if not isinstance(mode_acceleration, bool):
+        raise InputError(f"mode_acceleration = {mode_acceleration!r}: allowed is True or False")
     filt = shaping_filter_in_time(gust_spectrum)
+    if mode_acceleration and np.any(np.asarray(filt.d) != 0):
+        raise InputError(
+            f"mode_acceleration = True with gust_spectrum = {gust_spectrum!r}: its filter "
+            "passes the white noise straight into the gust (or there is no filter), and the "
+            "quasi-static response to it would be a white-noise output; allowed is a "
+            "strictly proper gust filter, or mode_acceleration=False"
+        )
     _, shapes = model.normal_modes()
     phi = shapes[:, :count]
     k_elastic, k_centrifugal = _stiffness_parts(model)
@@ -110,22 +154,25 @@ def blade_manoeuvre_system(
     q = model.lift_slope * np.asarray(model.chord, dtype=float) * model.air_density \
         * np.asarray(model.lengths, dtype=float) / 2
     slope_phi = np.asarray(model.slope_matrix, dtype=float) @ phi
-    moment = np.asarray(model.moment_matrix, dtype=float) @ phi
     qf = filt.a.shape[0]
     n = 2 * count + qf
     minv = phi.T  # mass-normalised modes: Phi^T M Phi = I, so M^-1 projects as Phi^T
 
-    def matrices(t: np.ndarray):
+    def loading(t: np.ndarray):
+        """Omega, the element weights q |U_T| (nt, m) and V cos psi at the times t."""
         omega = schedule.omega(t)
         speed = schedule.speed(t)
         psi = schedule.azimuth(t)
         ut = omega[:, None] * x[None, :] + (speed * np.sin(psi))[:, None]
         weight = q[None, :] * (np.abs(ut) if reverse_flow else ut)  # (nt, m)
+        return omega, weight, speed * np.cos(psi)
+
+    def matrices(t: np.ndarray):
+        omega, weight, v_cos = loading(t)
         # Phi^T diag(w) X as one stacked product (an einsum over three operands was
         # 10 % of the run-down's step maps)
         damping = (minv[None] * weight[:, None, :]) @ phi
-        aero_k = (minv[None] * (weight * (speed * np.cos(psi))[:, None])[:, None, :]) \
-            @ slope_phi
+        aero_k = (minv[None] * (weight * v_cos[:, None])[:, None, :]) @ slope_phi
         force = weight @ minv.T  # modal force per unit w
         a = np.zeros((t.size, n, n))
         a[:, :count, count:2 * count] = np.eye(count)
@@ -137,10 +184,35 @@ def blade_manoeuvre_system(
         b = np.zeros((t.size, n, 1))
         b[:, count:2 * count, 0] = force * float(filt.d[0, 0])
         b[:, 2 * count:, 0] = filt.b[:, 0]
-        c = np.zeros((t.size, moment.shape[0] + 1, n))
-        c[:, :-1, :count] = moment
-        c[:, -1, :count] = phi[-1]
-        return a, b, c
+        return a, b
+
+    rows = np.vstack([np.asarray(model.moment_matrix, dtype=float),
+                      np.eye(x.size)[-1]])  # the outputs read y: moments and tip deflection
+    if mode_acceleration:
+        # K_s(Omega)^-1 = V diag(1 / (mu + Omega^2)) V^T from the pencil (K_e, K_c)
+        pencil, vectors = scipy.linalg.eigh(k_elastic, k_centrifugal)
+        rows_v = rows @ vectors
+        mass = np.asarray(model.element_mass, dtype=float)
+        mass_phi = mass[:, None] * phi
+        residual = vectors.T @ (np.eye(x.size) - mass_phi @ phi.T)  # V^T (I - M Phi Phi^T)
+        retained = vectors.T @ mass_phi  # V^T M Phi
+
+    def outputs(t: np.ndarray) -> np.ndarray:
+        """C(t): the outputs of y (mode acceleration, module docstring) or of Phi eta."""
+        if not mode_acceleration:
+            c = np.zeros((t.size, rows.shape[0], n))
+            c[:, :, :count] = rows @ phi
+            return c
+        omega, weight, v_cos = loading(t)
+        flexibility = rows_v[None] / (pencil[None, None, :] + omega[:, None, None] ** 2)
+        r_out = flexibility @ residual  # rows R(t), (nt, p, m)
+        stiffness = ke[None] + omega[:, None, None] ** 2 * kc[None]
+        return np.concatenate([
+            flexibility @ retained @ stiffness
+            - r_out @ ((weight * v_cos[:, None])[:, :, None] * slope_phi[None]),  # -K_a Phi
+            -r_out @ (weight[:, :, None] * phi[None]),                            # -C Phi
+            (r_out @ weight[:, :, None]) * filt.c[0][None, None, :],              # b c_f
+        ], axis=2)
 
     def breakpoints(lo: float, hi: float) -> np.ndarray:
         """The schedule's corners and, with reverse flow, the kinks of |U_T,n|."""
@@ -149,9 +221,9 @@ def blade_manoeuvre_system(
             return corners
         return np.union1d(corners, schedule.reverse_flow_times(x, lo, hi))
 
-    names = [f"moment{j}" for j in range(moment.shape[0])] + ["tip_deflection"]
+    names = [f"moment{j}" for j in range(rows.shape[0] - 1)] + ["tip_deflection"]
     return TimeVaryingSystem(
-        matrices, n, 1, len(names), breakpoints=breakpoints,
+        matrices, n, 1, len(names), breakpoints=breakpoints, outputs=outputs,
         state_names=[f"eta{i}" for i in range(count)] + [f"deta{i}" for i in range(count)]
         + [f"gust_filter{i}" for i in range(qf)],
         output_names=names,

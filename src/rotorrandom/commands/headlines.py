@@ -310,12 +310,37 @@ def manoeuvre_headline(ds: xr.Dataset) -> Headline:
         when = int(np.argmax(moment[:, j]))
         details.append(f"largest RMS bending moment {moment[when, j]:.4g} N m at joint r = "
                        f"{float(ds['joint'][j]):.2f} m, t = {float(ds['time'][when]):.2f} s")
+        if "blade_modal_error" in ds:
+            details.append(modal_check(ds, j))
     return Headline(
         f"largest RMS flapping {np.degrees(rms[k]):.4g} deg at t = {t:.2f} s (rotor speed "
         f"{float(ds['rotor_speed'][k]):.4g} rad/s, mu = {float(ds['advance_ratio'][k]):.3g})",
         "the exact covariance propagation of the time-varying system (no stationarity "
         "assumed): a run-down or transition is not a sequence of steady states",
         details)
+
+
+def modal_check(ds: xr.Dataset, joint: int) -> str:
+    """The manoeuvre blade's modal-truncation check at the start, in words.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`rotorrandom.studies.manoeuvre.manoeuvre_study` with the blade.
+    joint : int
+        Index of the joint quoted.
+
+    Returns
+    -------
+    str
+    """
+    error = np.asarray(ds["blade_modal_error"].values, dtype=float)
+    chosen, other = (str(r) for r in ds["reading"].values)
+    a = ds.attrs
+    return (f"{a['blade_modes']} modes, {chosen} outputs (checked at the start against all "
+            f"modes: {100 * error[0, joint]:+.2f} % at that joint, RMS over the joints "
+            f"{100 * a['blade_modal_rms_error']:.2f} %; {other} outputs "
+            f"{100 * error[1, joint]:+.2f} % and {100 * a['blade_modal_rms_error_other']:.2f} %)")
 
 
 def approximations_headline(study: xr.Dataset, second: str) -> Headline:

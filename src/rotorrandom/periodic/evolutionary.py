@@ -150,7 +150,7 @@ def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: 
         ends = _step_grid(system, now, float(target), h)
         dts = np.diff(ends)
         stages = ends[:-1, None] + dts[:, None] * np.array([0.0, 0.5, 1.0])
-        a, b, _, _ = system.matrices(stages.reshape(-1))
+        a, b = system.state_matrices(stages.reshape(-1))
         poly = rk4_step_polynomials(a.reshape(dts.size, 3, n, n), b.reshape(dts.size, 3, n),
                                     dts)
         transition = poly[:, :, :n, :n].reshape(dts.size, 5, n * n)
@@ -166,7 +166,7 @@ def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: 
 def _frequency_response_states(system: TimeVaryingSystem, w: np.ndarray, t0: float,
                                t: np.ndarray) -> tuple[np.ndarray, float, float]:
     """G at the reporting times with its error estimate and the step used."""
-    a, _, _, _ = system.matrices(np.linspace(t0, t[-1], min(64 * t.size, 2048)))
+    a, _ = system.state_matrices(np.linspace(t0, t[-1], min(64 * t.size, 2048)))
     radius = float(np.abs(np.linalg.eigvals(a)).max())
     rate = max(float(np.abs(w).max()), radius, 1e-300)
     h = STEP_FACTOR / rate

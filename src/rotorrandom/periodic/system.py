@@ -508,15 +508,38 @@ class PeriodicSystem:
             if len(values) == 3:
                 values = (*values, np.zeros((t.size, self.n_outputs, self.n_inputs)))
             return tuple(values)  # type: ignore[return-value]
+        return self._series_at(t, ("a", "b", "c", "d"))  # type: ignore[return-value]
+
+    def state_matrices(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
+        """A(t) and B(t) alone, vectorised over t (the integrators' nodes need no C, D).
+
+        Parameters
+        ----------
+        t : array_like
+            Azimuths [rad]; flattened.
+
+        Returns
+        -------
+        A, B : ndarray
+            Shapes (nt, n, n), (nt, n, m).
+        """
+        t = np.asarray(t, dtype=float).reshape(-1)
+        if self._functions is not None:
+            a, b = tuple(self._functions(t))[:2]
+            return a, b
+        return self._series_at(t, ("a", "b"))  # type: ignore[return-value]
+
+    def _series_at(self, t: np.ndarray, names: tuple[str, ...]) -> tuple[np.ndarray, ...]:
+        """The named coefficient series at the azimuths t."""
         # the real series X(t) = X_0 + sum_{k>0} (2 Re X_k cos kt - 2 Im X_k sin kt)
         # (conjugate symmetry) as one real matrix product (nt, 2K+1) @ (2K+1, rows * cols)
         harmonics = self.harmonics
         ks = np.arange(1, harmonics + 1)
         angle = np.outer(t, ks)
         basis = np.concatenate([np.ones((t.size, 1)), np.cos(angle), np.sin(angle)], axis=1)
-        return tuple(  # type: ignore[return-value]
+        return tuple(
             (basis @ self._real_series(name)).reshape(t.size, *getattr(self, name).shape[1:])
-            for name in ("a", "b", "c", "d")
+            for name in names
         )
 
     def _real_series(self, name: str) -> np.ndarray:

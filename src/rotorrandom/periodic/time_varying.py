@@ -46,6 +46,7 @@ __all__ = [
     "check_covariance",
     "check_times",
     "periodic_covariance_at",
+    "periodic_covariances",
     "propagate_covariance",
     "step_maps",
 ]
@@ -86,12 +87,18 @@ class TimeVaryingSystem:
         but not smooth (reverse-flow kinks, the corners of a piecewise-linear
         schedule); the step maps cut their sub-steps there
         (:func:`~rotorrandom.periodic.propagation.interval_maps`).
+    outputs : callable, optional
+        ``outputs(t) -> C`` (nt, p, n), for a C that costs more than A and B (the
+        blade's mode-acceleration outputs): it is then evaluated at the reporting
+        times only, never at the integrator's nodes, and ``matrices(t)`` need only
+        return (A, B).
 
     Notes
     -----
     It offers the interface the propagation primitive uses (``matrices(t)``
-    returning A, B, C, D; ``n_states``; ``is_constant``), so the Magnus / Van Loan
-    integrator of the periodic core serves it unchanged.
+    returning A, B, C, D; ``state_matrices(t)`` returning A, B; ``n_states``;
+    ``is_constant``), so the Magnus / Van Loan integrator of the periodic core
+    serves it unchanged.
     """
 
     is_constant = False
@@ -107,9 +114,13 @@ class TimeVaryingSystem:
         output_names: Sequence[str] | None = None,
         time_unit: str = "s",
         breakpoints: Callable[[float, float], Any] | None = None,
+        outputs: Callable[[np.ndarray], Any] | None = None,
     ) -> None:
         if not callable(matrices):
             raise InputError(f"matrices = {matrices!r}: allowed is a callable matrices(t)")
+        if outputs is not None and not callable(outputs):
+            raise InputError(f"outputs = {outputs!r}: allowed is None or a callable outputs(t)")
+        self._outputs = outputs
         if breakpoints is not None and not callable(breakpoints):
             raise InputError(
                 f"breakpoints = {breakpoints!r}: allowed is None or a callable breakpoints(lo, hi)"
@@ -166,20 +177,52 @@ class TimeVaryingSystem:
             The function returned wrong shapes or non-finite values.
         """
         t = np.asarray(t, dtype=float).reshape(-1)
-        out = self._matrices(t)
-        n, m, p = self.n_states, self.n_inputs, self.n_outputs
+        out = tuple(self._matrices(t))
+        if self._outputs is not None:
+            out = (*out[:2], self._outputs(t))
+        a, b, c = self._checked(t, out, (("A", (self.n_states, self.n_states)),
+                                         ("B", (self.n_states, self.n_inputs)),
+                                         ("C", (self.n_outputs, self.n_states))))
+        return a, b, c, np.zeros((t.size, self.n_outputs, self.n_inputs))
+
+    def state_matrices(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
+        """A(t) and B(t) alone, for the integrators' nodes (C is not evaluated when apart).
+
+        Parameters
+        ----------
+        t : array_like
+            Times; flattened.
+
+        Returns
+        -------
+        A, B : ndarray
+            Shapes (nt, n, n), (nt, n, m).
+        """
+        t = np.asarray(t, dtype=float).reshape(-1)
+        a, b = self._checked(t, tuple(self._matrices(t)),
+                             (("A", (self.n_states, self.n_states)),
+                              ("B", (self.n_states, self.n_inputs))))
+        return a, b
+
+    @staticmethod
+    def _checked(t: np.ndarray, out: tuple, expected: tuple) -> list[np.ndarray]:
+        """The arrays of ``out`` named in ``expected``, refused on a wrong shape or value."""
         try:
-            a, b, c = (np.asarray(x, dtype=float) for x in tuple(out)[:3])
+            arrays = [np.asarray(x, dtype=float) for x in out[:len(expected)]]
         except (TypeError, ValueError) as exc:
-            raise InputError(f"matrices(t): could not read (A, B, C) as arrays: {exc}") from exc
-        for name, x, shape in (("A", a, (n, n)), ("B", b, (n, m)), ("C", c, (p, n))):
+            names = ", ".join(name for name, _ in expected)
+            raise InputError(f"matrices(t): could not read ({names}) as arrays: {exc}") from exc
+        if len(arrays) < len(expected):
+            raise InputError(f"matrices(t): returned {len(arrays)} arrays; allowed is "
+                             f"{len(expected)} ({', '.join(name for name, _ in expected)})")
+        for (name, shape), x in zip(expected, arrays, strict=True):
             if x.shape != (t.size, *shape):
                 raise InputError(
                     f"matrices(t): {name} has shape {x.shape}; allowed is {(t.size, *shape)}"
                 )
             if not np.all(np.isfinite(x)):
                 raise InputError(f"matrices(t): {name} has non-finite values")
-        return a, b, c, np.zeros((t.size, p, m))
+        return arrays
 
 
 def check_times(times: Any) -> np.ndarray:
@@ -259,7 +302,7 @@ def step_maps(system: TimeVaryingSystem, times: Any, *, substeps: int = START_SU
     """
     t = check_times(times)
     substeps = check_integer("substeps", substeps, minimum=2)
-    a, _, _, _ = system.matrices(np.linspace(t[0], t[-1], min(16 * t.size, SPECTRUM_SAMPLES)))
+    a, _ = system.state_matrices(np.linspace(t[0], t[-1], min(16 * t.size, SPECTRUM_SAMPLES)))
     bound = float(np.abs(np.linalg.eigvals(a)).max())
     longest = float(np.diff(t).max())
     start = max(substeps, int(2 ** np.ceil(np.log2(max(START_STEP_FACTOR * longest * bound,
@@ -305,6 +348,32 @@ def periodic_covariance_at(system: TimeVaryingSystem, start: float, period: floa
     UnstableSystemError
         The frozen system is unstable (no steady state).
     """
+    return periodic_covariances(system, start, period, 1, tolerance=tolerance)[0]
+
+
+def periodic_covariances(system: TimeVaryingSystem, start: float, period: float, count: int,
+                         *, tolerance: float = 1e-4) -> np.ndarray:
+    """:func:`periodic_covariance_at` at ``start + k period / count``, k = 0..count-1.
+
+    The same periodic solution (one monodromy), reported at ``count`` uniform times
+    over the period: e.g. for an output variance averaged over the revolution.
+
+    Parameters
+    ----------
+    system : TimeVaryingSystem
+        Periodic with ``period`` from ``start`` on.
+    start, period : float
+        As :func:`periodic_covariance_at`.
+    count : int
+        Uniform reporting times over the period (>= 1).
+    tolerance : float
+        As :func:`periodic_covariance_at`.
+
+    Returns
+    -------
+    ndarray (count, n, n)
+    """
+    count = check_integer("count", count, minimum=1)
     scale = float(period) / (2 * np.pi)
 
     def in_azimuth(psi: np.ndarray):
@@ -313,9 +382,12 @@ def periodic_covariance_at(system: TimeVaryingSystem, start: float, period: floa
 
     kinks = (system.breakpoints(float(start), float(start) + float(period)) - float(start)) / scale
     periodic = PeriodicSystem.from_functions(in_azimuth, tolerance=tolerance, kinks=kinks)
-    cov = covariance(periodic, azimuth=[0.0])
-    return check_covariance(np.asarray(cov["state_covariance"].values[0].real, dtype=float),
-                            system.n_states, name="periodic covariance")
+    cov = covariance(periodic, azimuth=2 * np.pi * np.arange(count) / count)
+    states = np.asarray(cov["state_covariance"].values.real, dtype=float)
+    states[0] = check_covariance(states[0], system.n_states, name="periodic covariance")
+    # the later instants propagated from it: symmetric to rounding (the stiff blade's
+    # maps leave eigenvalues of -7e-10 of the largest entry at one of 16 instants)
+    return 0.5 * (states + np.swapaxes(states, 1, 2))
 
 
 @one_blas_thread()

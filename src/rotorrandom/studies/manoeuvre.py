@@ -44,7 +44,7 @@ from rotorrandom.flapping.manoeuvre import (
 )
 from rotorrandom.periodic.evolutionary import evolutionary_spectrum
 from rotorrandom.periodic.time_varying import (
-    periodic_covariance_at,
+    periodic_covariances,
     propagate_covariance,
     step_maps,
 )
@@ -119,24 +119,85 @@ def _add_estimate(ds: xr.Dataset, mc: xr.Dataset, system, start, fine: np.ndarra
 
 
 def _add_blade(ds: xr.Dataset, model, schedule, gust, plan, times: np.ndarray) -> None:
-    """The blade's joint-moment variance history through the schedule (blade/manoeuvre.py)."""
+    """The blade's joint-moment variance history through the schedule (blade/manoeuvre.py).
+
+    The N-mode model's state covariance is propagated once; its outputs are read two
+    ways, Galerkin and with mode acceleration (the same A and B; blade/manoeuvre.py).
+    Each reading is checked at the start against the model with all modes, frozen
+    there (its periodic covariance at :data:`START_CHECK_POINTS` instants over the
+    revolution, the variances averaged), and the closer (the smaller RMS of the
+    relative RMS errors over the joints that carry a moment) is ``moment_variance``:
+    which one wins depends on the gust's bandwidth (blade/manoeuvre.py). Both
+    readings' start errors are stored (``blade_modal_error``) and the other reading's
+    history as ``moment_variance_other``.
+    """
     held = schedule.frozen_at(schedule.start)
     period = float(held.time[1] - held.time[0])
-    flow = plan.reverse_flow
-    start = periodic_covariance_at(
-        blade_manoeuvre_system(model, held, gust, modes=plan.blade_modes, reverse_flow=flow),
-        schedule.start, period)
-    system = blade_manoeuvre_system(model, schedule, gust, modes=plan.blade_modes,
-                                    reverse_flow=flow)
-    variance = propagate_covariance(system, start, times)["output_variance"].values
+    flow, modes = plan.reverse_flow, int(plan.blade_modes)
+    readings = {name: blade_manoeuvre_system(model, schedule, gust, modes=modes,
+                                             reverse_flow=flow, mode_acceleration=acc)
+                for name, acc in (("galerkin", False), ("mode acceleration", True))}
+    start = periodic_covariances(
+        blade_manoeuvre_system(model, held, gust, modes=modes, reverse_flow=flow),
+        schedule.start, period, START_CHECK_POINTS)
+    steady, start = start, start[0]
+    state = propagate_covariance(readings["galerkin"], start, times)["state_covariance"].values
+    variance = {name: np.einsum("tpi,tij,tpj->tp", c, state, c)
+                for name, c in ((k, system.matrices(times)[2]) for k, system in readings.items())}
+    # the check at the start: both readings of the steady response there, averaged over
+    # the revolution, against all modes
+    instants = schedule.start + period * np.arange(START_CHECK_POINTS) / START_CHECK_POINTS
+    if modes < model.elements:
+        full = blade_manoeuvre_system(model, held, gust, modes=model.elements,
+                                      reverse_flow=flow)
+        reference = _mean_variance(full, instants, periodic_covariances(
+            full, schedule.start, period, START_CHECK_POINTS))[:-1]
+    else:  # all modes kept: the two readings are the same (blade/manoeuvre.py)
+        reference = _mean_variance(readings["galerkin"], instants, steady)[:-1]
+    carrying = reference > 1e-6 * reference.max()  # a hinge's zero moment left out
+    error = {}
+    for name, acc in (("galerkin", False), ("mode acceleration", True)):
+        reading = blade_manoeuvre_system(model, held, gust, modes=modes, reverse_flow=flow,
+                                         mode_acceleration=acc)
+        got = _mean_variance(reading, instants, steady)[:-1]
+        error[name] = np.sqrt(got[carrying] / reference[carrying]) - 1
+    score = {name: float(np.sqrt(np.mean(e**2))) for name, e in error.items()}
+    chosen = min(score, key=score.get)
+    other = next(name for name in readings if name != chosen)
     ds.coords["joint"] = ("joint", np.asarray(model.joint_positions, dtype=float),
                           {"units": "m", "long_name": "joint radius"})
-    ds["moment_variance"] = (("time", "joint"), variance[:, :-1],
-                             {"units": "N2 m2", "long_name": "variance of the joint moment, "
-                              f"blade in {plan.blade_modes} modes"})
-    ds["tip_deflection_variance"] = (("time",), variance[:, -1], {"units": "m2"})
+    label = f"blade in {modes} modes, {chosen} outputs"
+    ds["moment_variance"] = (("time", "joint"), variance[chosen][:, :-1],
+                             {"units": "N2 m2", "long_name": f"variance of the joint moment, "
+                              f"{label}"})
+    ds["moment_variance_other"] = (
+        ("time", "joint"), variance[other][:, :-1],
+        {"units": "N2 m2", "long_name": f"the same, {other} outputs (the other reading)"})
+    ds["tip_deflection_variance"] = (("time",), variance[chosen][:, -1], {"units": "m2"})
+    joint_error = np.full(carrying.size, np.nan)
+    ds.coords["reading"] = ("reading", [chosen, other])
+    rows = []
+    for name in (chosen, other):
+        row = joint_error.copy()
+        row[carrying] = error[name]
+        rows.append(row)
+    ds["blade_modal_error"] = (
+        ("reading", "joint"), np.array(rows),
+        {"units": "1", "long_name": f"RMS joint moment at the start, {modes} modes over all "
+         f"{model.elements}, minus 1 (NaN: no moment)"})
+    ds.attrs.update(blade_outputs=chosen, blade_modal_rms_error=score[chosen],
+                    blade_modal_rms_error_other=score[other])
 
 
+def _mean_variance(system, instants: np.ndarray, states: np.ndarray) -> np.ndarray:
+    """Output variances of ``system`` from its state covariances at ``instants``, averaged."""
+    c = system.matrices(instants)[2]
+    return np.einsum("tpi,tij,tpj->p", c, states, c) / instants.size
+
+
+#: Instants over the start's revolution at which the blade's modal check compares the
+#: N-mode readings with all modes (the output variance averaged over them).
+START_CHECK_POINTS = 8
 #: States of the flapping system with the gust filter (2 + a rational filter of order
 #: up to 4) used in the memory estimate of a manoeuvre.
 _FLAP_STATES = 6
@@ -187,7 +248,10 @@ def manoeuvre_study(case: str | os.PathLike[str] | BladeCaseFile,
         ``frozen_time``: ``locally_stationary_variance`` and its
         ``locally_stationary_error``; ``evolutionary_psd(frozen_time, omega)``;
         with realizations, ``mc_variance`` and ``mc_variance_standard_error`` on
-        ``time`` and ``mc_upcrossings``. Attrs: ``lock_number``, ``radius``,
+        ``time`` and ``mc_upcrossings``; with ``blade_modes``, ``moment_variance(time,
+        joint)`` and ``tip_deflection_variance``, ``moment_variance_other`` and
+        ``blade_modal_error(reading, joint)`` (:func:`_add_blade`). Attrs:
+        ``lock_number``, ``radius``,
         ``theory``, ``blade``.
 
     Raises
