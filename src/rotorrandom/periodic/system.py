@@ -511,17 +511,10 @@ class PeriodicSystem:
         return self._series_at(t, ("a", "b", "c", "d"))  # type: ignore[return-value]
 
     def state_matrices(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
-        """A(t) and B(t) alone, vectorised over t (the integrators' nodes need no C, D).
+        """A(t) and B(t) of :meth:`matrices` alone: the integrators' nodes need no C, D.
 
-        Parameters
-        ----------
-        t : array_like
-            Azimuths [rad]; flattened.
-
-        Returns
-        -------
-        A, B : ndarray
-            Shapes (nt, n, n), (nt, n, m).
+        The Fourier series of C and D are not evaluated (a system made from
+        functions evaluates them all and returns the first two).
         """
         t = np.asarray(t, dtype=float).reshape(-1)
         if self._functions is not None:

@@ -186,17 +186,10 @@ class TimeVaryingSystem:
         return a, b, c, np.zeros((t.size, self.n_outputs, self.n_inputs))
 
     def state_matrices(self, t: Any) -> tuple[np.ndarray, np.ndarray]:
-        """A(t) and B(t) alone, for the integrators' nodes (C is not evaluated when apart).
+        """A(t) and B(t) of :meth:`matrices` alone, for the integrators' nodes.
 
-        Parameters
-        ----------
-        t : array_like
-            Times; flattened.
-
-        Returns
-        -------
-        A, B : ndarray
-            Shapes (nt, n, n), (nt, n, m).
+        With ``outputs`` given, C is not evaluated at all (it is only needed at the
+        reporting times).
         """
         t = np.asarray(t, dtype=float).reshape(-1)
         a, b = self._checked(t, tuple(self._matrices(t)),
