@@ -58,7 +58,8 @@ class ScheduleCase(CaseModel):
     blade_modes: int = Field(
         default=0, ge=0, le=40,
         description="also the blade's bending moments through the schedule in this many "
-        "normal modes (0: flapping only)",
+        "normal modes, with the others' quasi-static response (mode acceleration), checked "
+        "at the start against all modes (0: flapping only)",
     )
     locally_stationary_points: int = Field(
         default=31, ge=2, le=2000, description="times of the frozen-rotor comparison"
