@@ -470,14 +470,23 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
                               scale)
 
 
+#: Bytes of the work arrays of one batch of sub-step maps (:func:`_reduced_maps`). At
+#: 32 MB the run-down's 14-state blade spent a third of its step maps in elementwise
+#: passes over arrays far larger than the caches (and in the page faults of allocating
+#: them): CPU time of its 2400 intervals, one thread, 4.6 s at 32 MB, 3.3 s at 8 MB and
+#: at 4 MB, 3.6 s at 2 MB, 4.2 s at 1 MB (the per-call overhead of short stacks); the
+#: 41-state forward-flight maps (one interval a batch at either size) unchanged.
+BATCH_BYTES = 4e6
+
+
 def _reduced_maps(system, t_start, t_stop, substeps, noise, order: MagnusOrder = 4):
     """Sub-step maps composed over each interval, chunked to bound memory."""
     n = system.n_states
-    # keep each batch's work arrays near 32 MB: the block route of substep_maps holds
-    # about ten n x n arrays per sub-step (the full one six 2n x 2n), and its numpy
-    # calls want long stacks (measured: 64-matrix batches as slow as scipy's loop)
+    # keep each batch's work arrays near BATCH_BYTES: the block route of substep_maps
+    # holds about ten n x n arrays per sub-step (the full one six 2n x 2n), and its
+    # numpy calls want long stacks (measured: 64-matrix batches as slow as scipy's loop)
     per_interval = substeps * n**2 * 8 * 10
-    chunk = max(1, int(32e6 // per_interval))
+    chunk = max(1, int(BATCH_BYTES // per_interval))
     phis, qs = [], []
     for lo in range(0, t_start.size, chunk):
         sl = slice(lo, lo + chunk)
