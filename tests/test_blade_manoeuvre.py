@@ -126,3 +126,53 @@ def test_blade_run_down_evolutionary_spectrum_against_the_propagation(blade):
     joint = int(np.argmax(exact[0, :-1]))
     integral = 2 * np.trapezoid(spectrum["psd"].values[:, :, joint], frequencies, axis=1)
     np.testing.assert_allclose(integral, exact[:, joint], rtol=1e-3)
+
+
+@pytest.mark.parametrize("reverse_flow", [True, False])
+def test_blade_matrices_against_a_per_time_construction(blade, reverse_flow):
+    """A(t), B(t), C(t) of the blade through a run-down (held as a constant part plus one
+    basis matrix per coefficient, one matrix product for all times) against the module
+    docstring's equation built time by time from the element model: K(Omega) from
+    ``slope_stiffness(Omega)`` itself (not the elastic/centrifugal split), C = diag(q
+    |U_T|), K_a = diag(q |U_T|) V cos psi S, projected on the mass-normalised modes.
+    The times include reverse flow (mu up to 0.5 at the end). Measured 3.7e-12 of the
+    largest entry of A, the same with the former per-time stacked products: the
+    rounding of the split K_e + Omega^2 (K(1) - K(0)) against K(Omega) itself, whose
+    elastic entries are large; tolerance 1e-10."""
+    shape, gust, model = blade
+    omega0 = float(model.rotor_speed)
+    radius = float(shape.tip_radius)
+    schedule = Schedule([0.0, 30.0], [omega0, 0.2 * omega0], [20.0, 20.0], radius)
+    count = 4
+    system = blade_manoeuvre_system(model, schedule, gust, modes=count,
+                                    reverse_flow=reverse_flow)
+    filt = gust.shaping_filter()
+    _, shapes = model.normal_modes()
+    phi = shapes[:, :count]
+    p = np.asarray(model.slope_matrix)
+    x = np.asarray(model.positions)
+    q = model.lift_slope * np.asarray(model.chord) * model.air_density * np.asarray(
+        model.lengths) / 2
+    times = np.linspace(0.0, 30.0, 7)
+    a, b, c, _ = system.matrices(times)
+    nf = filt.a.shape[0]
+    n = 2 * count + nf
+    for k, t in enumerate(times):
+        om = float(schedule.omega(np.array([t]))[0])
+        v = float(schedule.speed(np.array([t]))[0])
+        psi = float(schedule.azimuth(np.array([t]))[0])
+        ut = om * x + v * np.sin(psi)
+        w = q * (np.abs(ut) if reverse_flow else ut)
+        stiffness = p.T @ model.slope_stiffness(om) @ p + np.diag(w) * v * np.cos(psi) @ p
+        want_a = np.zeros((n, n))
+        want_a[:count, count:2 * count] = np.eye(count)
+        want_a[count:2 * count, :count] = -phi.T @ stiffness @ phi
+        want_a[count:2 * count, count:2 * count] = -phi.T @ np.diag(w) @ phi
+        want_a[count:2 * count, 2 * count:] = np.outer(phi.T @ w, filt.c[0])
+        want_a[2 * count:, 2 * count:] = filt.a
+        want_b = np.concatenate([np.zeros(count), phi.T @ w * filt.d[0, 0], filt.b[:, 0]])
+        want_c = np.zeros((model.moment_matrix.shape[0] + 1, n))
+        want_c[:-1, :count] = model.moment_matrix @ phi
+        want_c[-1, :count] = phi[-1]
+        for got, want in ((a[k], want_a), (b[k, :, 0], want_b), (c[k], want_c)):
+            assert np.abs(got - want).max() <= 1e-10 * np.abs(want).max()

@@ -113,7 +113,31 @@ def blade_manoeuvre_system(
     moment = np.asarray(model.moment_matrix, dtype=float) @ phi
     qf = filt.a.shape[0]
     n = 2 * count + qf
-    minv = phi.T  # mass-normalised modes: Phi^T M Phi = I, so M^-1 projects as Phi^T
+    # A(t), B(t) are affine in the element weights w_n = q_n |U_T,n|, in w_n V cos psi
+    # and in Omega^2 (module docstring), so they are held as a constant part plus one
+    # basis matrix per such coefficient (mass-normalised modes: Phi^T M Phi = I, so
+    # M^-1 projects as Phi^T), and evaluated for all times by one matrix product
+    # (nt, 2m + 1) @ (2m + 1, n^2) instead of per-time stacked products and block fills
+    a_const = np.zeros((n, n))
+    a_const[:count, count:2 * count] = np.eye(count)
+    a_const[count:2 * count, :count] = -ke
+    a_const[2 * count:, 2 * count:] = filt.a
+    m = x.size
+    basis = np.zeros((2 * m + 1, n, n))
+    # damping Phi^T diag(w) Phi and the gust force Phi^T w c_f (the filter's output)
+    basis[:m, count:2 * count, count:2 * count] = -phi[:, :, None] * phi[:, None, :]
+    basis[:m, count:2 * count, 2 * count:] = phi[:, :, None] * filt.c[0][None, None, :]
+    # aerodynamic stiffness Phi^T diag(w V cos psi) S Phi
+    basis[m:2 * m, count:2 * count, :count] = -phi[:, :, None] * slope_phi[:, None, :]
+    basis[2 * m, count:2 * count, :count] = -kc  # centrifugal, times Omega^2
+    basis = basis.reshape(2 * m + 1, n * n)
+    b_const = np.zeros(n)
+    b_const[2 * count:] = filt.b[:, 0]
+    b_basis = np.zeros((m, n))
+    b_basis[:, count:2 * count] = phi * float(filt.d[0, 0])  # modal force per unit w
+    c_const = np.zeros((moment.shape[0] + 1, n))
+    c_const[:-1, :count] = moment
+    c_const[-1, :count] = phi[-1]
 
     def matrices(t: np.ndarray):
         omega = schedule.omega(t)
@@ -121,26 +145,12 @@ def blade_manoeuvre_system(
         psi = schedule.azimuth(t)
         ut = omega[:, None] * x[None, :] + (speed * np.sin(psi))[:, None]
         weight = q[None, :] * (np.abs(ut) if reverse_flow else ut)  # (nt, m)
-        # Phi^T diag(w) X as one stacked product (an einsum over three operands was
-        # 10 % of the run-down's step maps)
-        damping = (minv[None] * weight[:, None, :]) @ phi
-        aero_k = (minv[None] * (weight * (speed * np.cos(psi))[:, None])[:, None, :]) \
-            @ slope_phi
-        force = weight @ minv.T  # modal force per unit w
-        a = np.zeros((t.size, n, n))
-        a[:, :count, count:2 * count] = np.eye(count)
-        a[:, count:2 * count, :count] = -(ke[None] + omega[:, None, None] ** 2 * kc[None]
-                                          + aero_k)
-        a[:, count:2 * count, count:2 * count] = -damping
-        a[:, count:2 * count, 2 * count:] = force[:, :, None] * filt.c[0][None, None, :]
-        a[:, 2 * count:, 2 * count:] = filt.a
-        b = np.zeros((t.size, n, 1))
-        b[:, count:2 * count, 0] = force * float(filt.d[0, 0])
-        b[:, 2 * count:, 0] = filt.b[:, 0]
-        c = np.zeros((t.size, moment.shape[0] + 1, n))
-        c[:, :-1, :count] = moment
-        c[:, -1, :count] = phi[-1]
-        return a, b, c
+        factors = np.concatenate(
+            [weight, weight * (speed * np.cos(psi))[:, None], (omega**2)[:, None]], axis=1)
+        a = (factors @ basis).reshape(t.size, n, n)
+        a += a_const
+        b = (weight @ b_basis + b_const)[:, :, None]
+        return a, b, np.broadcast_to(c_const, (t.size, *c_const.shape))
 
     def breakpoints(lo: float, hi: float) -> np.ndarray:
         """The schedule's corners and, with reverse flow, the kinks of |U_T,n|."""
