@@ -431,3 +431,14 @@ def test_welch_options_are_one_keyword_set_and_unknown_keywords_are_refused():
         coherence(x, y, 1.0, nperseg=256)
     with pytest.raises(InputError, match="detrend = 0: allowed values are 'constant', 'linear'"):
         psd(x, 1.0, detrend=0)
+
+
+def test_periodic_hann_equals_scipy():
+    # the evolutionary estimate's window without importing scipy.signal: equal to
+    # scipy.signal.windows.hann(n, sym=False) to rounding (1e-15 absolute, values <= 1)
+    import scipy.signal
+
+    from rotorrandom.estimation.evolutionary import periodic_hann
+
+    for n in (8, 9, 130, 131, 1024):
+        assert np.abs(periodic_hann(n) - scipy.signal.windows.hann(n, sym=False)).max() < 1e-15

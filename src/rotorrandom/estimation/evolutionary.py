@@ -31,13 +31,31 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import scipy.signal
 import xarray as xr
 
 from rotorrandom.errors import InputError
 from rotorrandom.quantities import check_integer
 
-__all__ = ["evolutionary_estimate", "expected_evolutionary_estimate"]
+__all__ = ["evolutionary_estimate", "expected_evolutionary_estimate", "periodic_hann"]
+
+
+def periodic_hann(n: int) -> np.ndarray:
+    """The periodic (DFT-even) Hann window ``0.5 - 0.5 cos(2 pi k / n)``, k = 0..n-1.
+
+    Harris (1978), "On the use of windows for harmonic analysis with the discrete
+    Fourier transform", Proc. IEEE 66(1), eq. (27a); ``scipy.signal.windows.hann(n,
+    sym=False)`` to rounding (tests), without importing scipy.signal (0.4 s).
+
+    Parameters
+    ----------
+    n : int
+        Length.
+
+    Returns
+    -------
+    ndarray (n,)
+    """
+    return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
 
 
 def _frames(count: int, length: int, hop: int) -> np.ndarray:
@@ -93,7 +111,7 @@ def evolutionary_estimate(
     step = n // 2 if hop is None else check_integer("hop", hop, minimum=1)
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     starts = _frames(x.shape[1], n, step)
-    window = scipy.signal.windows.hann(n, sym=False)
+    window = periodic_hann(n)
     phase = np.exp(-1j * np.outer(np.arange(n), w) * h)  # (N, n_omega)
     index = starts[:, None] + np.arange(n)[None, :]
     frames = (x[:, index] * window).reshape(-1, n)  # (realization * frame, N)
@@ -163,7 +181,7 @@ def expected_evolutionary_estimate(
     step = n // 2 if hop is None else check_integer("hop", hop, minimum=1)
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     h = float(time_step)
-    window = scipy.signal.windows.hann(n, sym=False)
+    window = periodic_hann(n)
     starts = _frames(p.shape[0], n, step)
     phase = np.exp(-1j * np.outer(np.arange(n), w) * h)
     # all frames at once, the lags of a frame in a loop over its N samples: frame f

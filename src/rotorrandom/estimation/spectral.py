@@ -22,8 +22,6 @@ import math
 from typing import Literal, TypedDict, Unpack, get_args
 
 import numpy as np
-import scipy.signal
-import scipy.stats
 import xarray as xr
 
 from rotorrandom import units
@@ -128,6 +126,9 @@ def _overlap_samples(nseg: int, overlap: float) -> int:
 
 def _window(window: object, length: int) -> np.ndarray:
     """``scipy.signal.get_window(window, length)``, with InputError for an unknown window."""
+    import scipy.signal  # here (and below): its import, scipy.stats with it, is 0.4 s of
+    # every command that imports the package's estimators without calling them
+
     try:
         return scipy.signal.get_window(window, length)
     except (TypeError, ValueError) as exc:
@@ -212,6 +213,8 @@ def _welch(
     nover = _overlap_samples(nseg, options["overlap"])
     _window(window, nseg)  # an unknown window is an InputError before scipy sees it
     segments = 1 + (x.shape[-1] - nseg) // (nseg - nover)
+    import scipy.signal
+
     estimator = scipy.signal.welch if len(records) == 1 else scipy.signal.csd
     f, g = estimator(
         *records, fs=fs, window=window, nperseg=nseg, noverlap=nover, detrend=detrend, axis=-1
@@ -322,6 +325,8 @@ def _chi2_bounds(
         "confidence", confidence, minimum=0.0, maximum=1.0, minimum_open=True, maximum_open=True
     )
     alpha = 1.0 - level
+    import scipy.stats
+
     lower = dof * s / scipy.stats.chi2.ppf(1.0 - alpha / 2.0, dof)
     upper = dof * s / scipy.stats.chi2.ppf(alpha / 2.0, dof)
     return lower, upper

@@ -41,7 +41,6 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from scipy.integrate import quad
 
 from rotorrandom.errors import InputError
 from rotorrandom.fatigue.mean_stress import amplitude_factor
@@ -260,6 +259,9 @@ def _cycle_densities(estimator: Any, sd: Any, method: str) -> list[tuple[float, 
 
 def _pdf_damage_rate(estimator: Any, sd: Any, method: str, curve: SNCurve) -> float:
     """``sum rate * int pdf(s) / N(s) ds`` (any S-N curve) over :func:`_cycle_densities`."""
+    from scipy.integrate import quad  # here: its import (0.3 s) is waste for the
+    # commands that import the fatigue case without integrating a density
+
     sigma = math.sqrt(float(sd.moments[0]))
     # in x = s / sigma, scaled by N(sigma), so that quad sees numbers of order one
     n_sigma = float(curve.knee * (curve.knee_stress / sigma) ** curve.k2

@@ -32,7 +32,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.integrate
 import xarray as xr
 
 from rotorrandom import units
@@ -456,6 +455,8 @@ def _constant_variance(equation: FlappingEquation, alpha_spectrum) -> float:
 
     def integrand(w: float) -> float:
         return float(constant_psd(equation, alpha_spectrum, np.array([w]))[0])
+
+    import scipy.integrate  # here: its import (0.3 s) is waste for most commands
 
     peak = np.sqrt(max(equation.c2, 1e-12))
     pieces = [(0.0, 1.0), (1.0, peak + 2.0)] if peak + 2.0 > 1.0 else [(0.0, 1.0)]

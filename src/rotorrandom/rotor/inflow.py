@@ -37,7 +37,6 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 import numpy as np
-import scipy.optimize
 
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.options import check_option
@@ -215,6 +214,8 @@ def momentum_inflow(thrust_coefficient: float, advance_ratio: float, disk_angle:
         upper *= 2.0
     else:  # pragma: no cover - residual grows like induced
         raise ConvergenceError(f"momentum inflow: no root for thrust_coefficient = {ct!r}")
+    import scipy.optimize  # here: its import (0.13 s) is waste for the commands without inflow
+
     lower = 0.0
     induced = scipy.optimize.brentq(residual, lower, upper, xtol=1e-15,
                                     rtol=4 * np.finfo(float).eps)

@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-import scipy.optimize
 
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.flapping.equation import ADVANCE_RATIO
@@ -295,6 +294,8 @@ def trim(
         ch = forces.h_force
         return np.array([ct * math.sin(alpha) - ch * math.cos(alpha) - drag,
                          ct * math.cos(alpha) + ch * math.sin(alpha) - cw])
+
+    import scipy.optimize  # here: its import (0.13 s) is waste for the commands without trim
 
     solution = scipy.optimize.root(balance, [math.atan2(drag, cw), guess_ct], method="hybr",
                                    options={"xtol": 1e-14, "maxfev": iterations})

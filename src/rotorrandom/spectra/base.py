@@ -8,7 +8,6 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 
 import numpy as np
-import scipy.integrate
 import xarray as xr
 
 from rotorrandom import units
@@ -218,6 +217,9 @@ def _quad_moment(
 
     upper = math.inf if cutoff is None else cutoff
     pts = sorted(p for p in breakpoints if 0 < p < upper)
+    import scipy.integrate  # here: its import (0.3 s, scipy.optimize and .special with it)
+    # is waste for the commands that never integrate a spectrum numerically
+
     total, error = 0.0, 0.0
     edges = [0.0, *pts, upper]
     for lo, hi in itertools.pairwise(edges):

@@ -6,7 +6,6 @@ import math
 from functools import cache
 
 import numpy as np
-import scipy.optimize
 
 from rotorrandom.errors import InputError
 from rotorrandom.options import FrequencyUnit, GustComponent, Sides, TailRule, check_option
@@ -462,6 +461,8 @@ def _von_karman_fit(
 
     # deterministic multi-start: poles and zeros interlaced on log grids above the
     # corner 1/a with a few spreads; the lowest cost wins
+    import scipy.optimize  # here: its import (0.13 s) is waste for every other spectrum
+
     bound = np.r_[30.0, np.full(2 * order - 1, 12.0)]
     sol = None
     for spread in (0.7, 1.1, 1.3):
