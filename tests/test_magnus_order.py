@@ -138,3 +138,22 @@ def test_unknown_magnus_order_is_refused(case):
         substep_maps(system, edges[:-1], edges[1:], 4, order=5)
     with pytest.raises(ValueError, match="allowed are 4 and 6"):
         interval_maps(system, edges[:-1], edges[1:], 4, order=8)
+
+
+def test_keeping_freed_memory_leaves_the_step_maps_unchanged(case):
+    # keep_freed_memory (resources.py) only changes where glibc finds memory: the maps
+    # before and after it are the same arithmetic (1e-15 relative: rounding could only
+    # differ through the arrays' alignment); on Linux with glibc it reports success
+    import sys
+
+    from rotorrandom.resources import keep_freed_memory
+
+    system, edges, _ = case
+    before = step_maps(system, edges)
+    done = keep_freed_memory()
+    if sys.platform.startswith("linux"):
+        assert done
+    after = step_maps(system, edges)
+    for x, y in ((before.transition, after.transition),
+                 (before.noise_covariance, after.noise_covariance)):
+        assert np.abs(x - y).max() <= 1e-15 * np.abs(x).max()

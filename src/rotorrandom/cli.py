@@ -50,6 +50,7 @@ from rotorrandom.commands.heartbeat import heartbeat
 from rotorrandom.commands.staging import STAGED, commit, discard, terminate_as_exit
 from rotorrandom.errors import RotorRandomError, RotorRandomWarning
 from rotorrandom.provenance import provenance_scope, record_warning
+from rotorrandom.resources import keep_freed_memory
 
 #: The program name written in the recorded command line (the installed script).
 PROGRAM = "rotorrandom"
@@ -109,6 +110,7 @@ class LazyGroup(click.Group):
         """Run the sub-command in a provenance scope, through the one error path."""
         argv = ctx.meta.get("rotorrandom.argv", [])
         debug = bool(ctx.params.get("debug"))
+        keep_freed_memory()  # batched numerics reuse freed memory (resources.py)
         try:
             name = next((a for a in argv if not a.startswith("-")), PROGRAM)
             with (terminate_as_exit(), provenance_scope(command=shlex.join([PROGRAM, *argv])),
