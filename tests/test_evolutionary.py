@@ -80,3 +80,49 @@ def test_rk4_polynomial_steps_converge_to_the_exact_constant_response():
         errors.append(np.abs(g - exact).max())
     assert errors[1] < 1e-6 * np.abs(exact).max()
     assert errors[0] / errors[1] > 12
+
+
+def test_chunked_recursion_equals_the_step_by_step_route(monkeypatch):
+    # _rk4 evaluates a chunk of steps' polynomials at all frequencies by one matrix
+    # product and then recurs; the former route evaluated each step's polynomial in the
+    # recursion (kept here as the reference). A random 3-state system over three
+    # reporting times, chunks of 5 steps (so that chunks split the intervals) and the
+    # default: equal to 1e-13 of the largest |G| (the same sums in another order).
+    import itertools
+
+    from rotorrandom.periodic import evolutionary
+    from rotorrandom.periodic.time_varying import TimeVaryingSystem
+
+    rng = np.random.default_rng(5)
+    n = 3
+    a0 = rng.standard_normal((n, n)) - 2 * np.eye(n)
+    a1 = 0.5 * rng.standard_normal((n, n))
+    b0 = rng.standard_normal((n, 1))
+
+    def matrices(t):
+        s = np.sin(2.0 * t)[:, None, None]
+        return a0[None] + s * a1[None], np.broadcast_to(b0, (t.size, n, 1)), np.ones(
+            (t.size, 1, n))
+
+    system = TimeVaryingSystem(matrices, n, 1, 1)
+    w = np.linspace(-4.0, 4.0, 9)
+    times = np.array([0.5, 1.1, 2.0])
+    h = 0.01
+    powers = (-1j * w[:, None]) ** np.arange(5)[None, :]
+    g = np.zeros((w.size, n), dtype=complex)
+    want = []
+    for now, target in itertools.pairwise([0.0, *times]):
+        ends = evolutionary._step_grid(system, now, target, h)
+        dts = np.diff(ends)
+        stages = ends[:-1, None] + dts[:, None] * np.array([0.0, 0.5, 1.0])
+        a, b, _, _ = system.matrices(stages.reshape(-1))
+        poly = rk4_step_polynomials(a.reshape(-1, 3, n, n), b.reshape(-1, 3, n), dts)
+        for j in range(dts.size):
+            step = (powers @ poly[j, :, :n, :n].reshape(5, n * n)).reshape(w.size, n, n)
+            g = np.einsum("wij,wj->wi", step, g) + powers @ poly[j, :, :n, n]
+        want.append(g)
+    want = np.array(want)
+    for chunk_bytes in (16 * w.size * n * (n + 1) * 5, evolutionary.STEP_CHUNK_BYTES):
+        monkeypatch.setattr(evolutionary, "STEP_CHUNK_BYTES", chunk_bytes)
+        got = evolutionary._rk4(system, w, 0.0, times, h)
+        assert np.abs(got - want).max() <= 1e-13 * np.abs(want).max()

@@ -43,6 +43,7 @@ import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
 from rotorrandom.periodic.time_varying import TimeVaryingSystem, check_times
+from rotorrandom.threads import one_blas_thread
 
 __all__ = ["evolutionary_spectrum"]
 
@@ -52,6 +53,8 @@ TOLERANCE = 1e-7
 STEP_FACTOR = 0.5
 #: Most halvings of the step.
 MAX_HALVINGS = 6
+#: Bytes of the steps' matrices evaluated at all frequencies at once (:func:`_rk4`).
+STEP_CHUNK_BYTES = 2e6
 
 
 def _step_grid(system: TimeVaryingSystem, now: float, target: float, h: float) -> np.ndarray:
@@ -133,18 +136,21 @@ def rk4_step_polynomials(a: np.ndarray, b: np.ndarray, dts: np.ndarray) -> np.nd
     return np.stack(step, axis=1)
 
 
+@one_blas_thread()  # its products are small: more threads wait for each other (issue 11)
 def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: float
          ) -> np.ndarray:
     """G(t_k, w) for every reporting time: (nt, nw, n), RK4 from G(t0) = 0, steps <= h.
 
     Each step is applied to all frequencies by its polynomial in s = -i w
-    (:func:`rk4_step_polynomials`): two matrix products per step instead of the
-    stages' two dozen array operations.
+    (:func:`rk4_step_polynomials`), evaluated for a chunk of steps at all frequencies
+    by one matrix product; the recursion is then one small product per step instead of
+    the stages' two dozen array operations.
     """
     n, nw = system.n_states, w.size
     out = np.empty((t.size, nw, n), dtype=complex)
-    g = np.zeros((nw, n), dtype=complex)
+    g = np.zeros((n, nw), dtype=complex)
     powers = (-1j * w[:, None]) ** np.arange(5)[None, :]  # (nw, 5): s^0..s^4
+    powers_t = np.ascontiguousarray(powers.T)  # (5, nw)
     now = t0
     for k, target in enumerate(t):
         ends = _step_grid(system, now, float(target), h)
@@ -153,12 +159,19 @@ def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: 
         a, b, _, _ = system.matrices(stages.reshape(-1))
         poly = rk4_step_polynomials(a.reshape(dts.size, 3, n, n), b.reshape(dts.size, 3, n),
                                     dts)
-        transition = poly[:, :, :n, :n].reshape(dts.size, 5, n * n)
-        forcing = poly[:, :, :n, n]
-        for j in range(dts.size):  # the time recursion; frequencies are batched
-            step = (powers @ transition[j]).reshape(nw, n, n)
-            g = np.einsum("wij,wj->wi", step, g) + powers @ forcing[j]
-        out[k] = g
+        # the steps' [T | r] at every frequency by one product per chunk of steps, laid
+        # out (steps, n, n + 1, nw) so that each step's slice is contiguous (the per-step
+        # products of the powers were two thirds of the recursion's time); then the
+        # recursion in time, frequencies batched on the last axis
+        chunk = max(1, int(STEP_CHUNK_BYTES // (16 * nw * n * (n + 1))))
+        for lo in range(0, dts.size, chunk):
+            part = poly[lo:lo + chunk, :, :n, :]  # (steps, 5, n, n + 1)
+            count = part.shape[0]
+            at_w = (part.transpose(0, 2, 3, 1).reshape(-1, 5).astype(complex) @ powers_t
+                    ).reshape(count, n, n + 1, nw)
+            for j in range(count):
+                g = np.einsum("ikw,kw->iw", at_w[j, :, :n], g) + at_w[j, :, n]
+        out[k] = g.T
         now = float(target)
     return out
 
