@@ -471,11 +471,13 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
 
 
 #: Bytes of the work arrays of one batch of sub-step maps (:func:`_reduced_maps`). At
-#: 32 MB the run-down's 14-state blade spent a third of its step maps in elementwise
-#: passes over arrays far larger than the caches (and in the page faults of allocating
-#: them): CPU time of its 2400 intervals, one thread, 4.6 s at 32 MB, 3.3 s at 8 MB and
-#: at 4 MB, 3.6 s at 2 MB, 4.2 s at 1 MB (the per-call overhead of short stacks); the
-#: 41-state forward-flight maps (one interval a batch at either size) unchanged.
+#: 32 MB the run-down's 14-state blade spent a third of its step maps in faulting in
+#: the fresh pages of arrays larger than glibc's default thresholds keep for reuse:
+#: CPU time of its 2400 intervals, one thread, 4.6 s at 32 MB, 3.3 s at 8 MB and at
+#: 4 MB, 3.6 s at 2 MB, 4.2 s at 1 MB (the per-call overhead of short stacks). With
+#: :func:`rotorrandom.resources.keep_freed_memory` (the command line's) 32 MB and 4 MB
+#: are level (3.26 and 3.28 s); the 41-state forward-flight maps (one interval a batch
+#: at either size) unchanged.
 BATCH_BYTES = 4e6
 
 
