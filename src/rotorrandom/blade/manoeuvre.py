@@ -156,7 +156,28 @@ def blade_manoeuvre_system(
     slope_phi = np.asarray(model.slope_matrix, dtype=float) @ phi
     qf = filt.a.shape[0]
     n = 2 * count + qf
-    minv = phi.T  # mass-normalised modes: Phi^T M Phi = I, so M^-1 projects as Phi^T
+    # A(t), B(t) are affine in the element weights w_n = q_n |U_T,n|, in w_n V cos psi
+    # and in Omega^2 (module docstring), so they are held as a constant part plus one
+    # basis matrix per such coefficient (mass-normalised modes: Phi^T M Phi = I, so
+    # M^-1 projects as Phi^T), and evaluated for all times by one matrix product
+    # (nt, 2m + 1) @ (2m + 1, n^2) instead of per-time stacked products and block fills
+    a_const = np.zeros((n, n))
+    a_const[:count, count:2 * count] = np.eye(count)
+    a_const[count:2 * count, :count] = -ke
+    a_const[2 * count:, 2 * count:] = filt.a
+    m = x.size
+    basis = np.zeros((2 * m + 1, n, n))
+    # damping Phi^T diag(w) Phi and the gust force Phi^T w c_f (the filter's output)
+    basis[:m, count:2 * count, count:2 * count] = -phi[:, :, None] * phi[:, None, :]
+    basis[:m, count:2 * count, 2 * count:] = phi[:, :, None] * filt.c[0][None, None, :]
+    # aerodynamic stiffness Phi^T diag(w V cos psi) S Phi
+    basis[m:2 * m, count:2 * count, :count] = -phi[:, :, None] * slope_phi[:, None, :]
+    basis[2 * m, count:2 * count, :count] = -kc  # centrifugal, times Omega^2
+    basis = basis.reshape(2 * m + 1, n * n)
+    b_const = np.zeros(n)
+    b_const[2 * count:] = filt.b[:, 0]
+    b_basis = np.zeros((m, n))
+    b_basis[:, count:2 * count] = phi * float(filt.d[0, 0])  # modal force per unit w
 
     def loading(t: np.ndarray):
         """Omega, the element weights q |U_T| (nt, m) and V cos psi at the times t."""
@@ -169,40 +190,29 @@ def blade_manoeuvre_system(
 
     def matrices(t: np.ndarray):
         omega, weight, v_cos = loading(t)
-        # Phi^T diag(w) X as one stacked product (an einsum over three operands was
-        # 10 % of the run-down's step maps)
-        damping = (minv[None] * weight[:, None, :]) @ phi
-        aero_k = (minv[None] * (weight * v_cos[:, None])[:, None, :]) @ slope_phi
-        force = weight @ minv.T  # modal force per unit w
-        a = np.zeros((t.size, n, n))
-        a[:, :count, count:2 * count] = np.eye(count)
-        a[:, count:2 * count, :count] = -(ke[None] + omega[:, None, None] ** 2 * kc[None]
-                                          + aero_k)
-        a[:, count:2 * count, count:2 * count] = -damping
-        a[:, count:2 * count, 2 * count:] = force[:, :, None] * filt.c[0][None, None, :]
-        a[:, 2 * count:, 2 * count:] = filt.a
-        b = np.zeros((t.size, n, 1))
-        b[:, count:2 * count, 0] = force * float(filt.d[0, 0])
-        b[:, 2 * count:, 0] = filt.b[:, 0]
+        factors = np.concatenate([weight, weight * v_cos[:, None], (omega**2)[:, None]], axis=1)
+        a = (factors @ basis).reshape(t.size, n, n)
+        a += a_const
+        b = (weight @ b_basis + b_const)[:, :, None]
         return a, b
 
     rows = np.vstack([np.asarray(model.moment_matrix, dtype=float),
-                      np.eye(x.size)[-1]])  # the outputs read y: moments and tip deflection
+                      np.eye(m)[-1]])  # the outputs read y: moments and tip deflection
     if mode_acceleration:
         # K_s(Omega)^-1 = V diag(1 / (mu + Omega^2)) V^T from the pencil (K_e, K_c)
         pencil, vectors = scipy.linalg.eigh(k_elastic, k_centrifugal)
         rows_v = rows @ vectors
         mass = np.asarray(model.element_mass, dtype=float)
         mass_phi = mass[:, None] * phi
-        residual = vectors.T @ (np.eye(x.size) - mass_phi @ phi.T)  # V^T (I - M Phi Phi^T)
+        residual = vectors.T @ (np.eye(m) - mass_phi @ phi.T)  # V^T (I - M Phi Phi^T)
         retained = vectors.T @ mass_phi  # V^T M Phi
+    c_galerkin = np.zeros((rows.shape[0], n))
+    c_galerkin[:, :count] = rows @ phi
 
     def outputs(t: np.ndarray) -> np.ndarray:
         """C(t): the outputs of y (mode acceleration, module docstring) or of Phi eta."""
         if not mode_acceleration:
-            c = np.zeros((t.size, rows.shape[0], n))
-            c[:, :, :count] = rows @ phi
-            return c
+            return np.broadcast_to(c_galerkin, (t.size, *c_galerkin.shape))
         omega, weight, v_cos = loading(t)
         flexibility = rows_v[None] / (pencil[None, None, :] + omega[:, None, None] ** 2)
         r_out = flexibility @ residual  # rows R(t), (nt, p, m)
