@@ -28,7 +28,6 @@ def command(case: str, out: Path, realizations: int | None, psd_convention: str)
     import numpy as np
 
     from rotorrandom.commands._common import user_errors, write_results
-    from rotorrandom.commands.headlines import modal_check
     from rotorrandom.commands.output import Column, Table, emit_table
     from rotorrandom.plotting import manoeuvre as plots
     from rotorrandom.plotting.labels import figure_title
@@ -55,8 +54,6 @@ def command(case: str, out: Path, realizations: int | None, psd_convention: str)
                      f"{float(ds['joint'][joint]):.2f} m: start {rms[0, joint]:.2f} N m, "
                      f"largest {rms[when, joint]:.2f} N m at t = "
                      f"{float(ds['time'][when]):.2f} s, end {rms[-1, joint]:.2f} N m")
-        if "blade_modal_error" in ds:
-            notes.append(modal_check(ds, joint))
     emit_table(Table(
         "manoeuvre_history", f"{title}\nRMS flapping through the schedule",
         [Column("time", "s", ".2f"), Column("rotor speed Omega", "rad/s", ".3f"),
