@@ -328,3 +328,39 @@ def test_widened_clusters_at_high_advance_ratio_against_the_magnus_monodromy(mon
     want = _magnus_factors(system, 256, default_substeps_per_rev(system))
     assert matched_multiplier_error(np.exp(2 * np.pi * got.exponents), want.multipliers) < 1e-9
     assert got.residual < decoupling.RESIDUAL_TOL
+
+
+def test_block_error_estimate_and_accepted_exponents_against_solve_ivp():
+    # a widened cluster's block: two conjugate pairs at +-20/rev about centre 0 with
+    # the smooth periodic coupling of periodic_block. The accepted maps' error
+    # estimate (change / 63, sixth order) against the true error of the finer maps
+    # from DOP853 at rtol 1e-13 (interval maps Phi_k+1 Phi_k^-1 from its grid
+    # values): within a factor 2 in the asymptotic regime (measured 1.1 at 4 and 8
+    # sub-steps, 1.7 at 2 and 4); the exponents _block_modes accepts (48 sub-steps,
+    # Richardson-extrapolated maps) give DOP853's multipliers to 1e-10 of the
+    # largest (measured 9e-12: DOP853's own error about 1e-13 of |Phi| ~ 1, the
+    # multipliers ~4e-3)
+    from scipy.integrate import solve_ivp
+
+    d = periodic_block(3, conjugate=True)
+    d[0] += np.diag([1.4 + 20j, 1.4 - 20j, 1.4 + 9j, 1.4 - 9j])  # multipliers O(1)
+    M, m, _ = d.shape
+    q = np.fft.fftfreq(M, 1.0 / M)
+
+    def rhs(t, y):
+        a = np.tensordot(np.exp(1j * q * t), d, axes=(0, 0))
+        return (a @ y.reshape(m, m)).reshape(-1)
+
+    grid = 2 * np.pi * np.arange(M + 1) / M
+    sol = solve_ivp(rhs, (0, 2 * np.pi), np.eye(m, dtype=complex).reshape(-1),
+                    method="DOP853", rtol=1e-13, atol=1e-14, t_eval=grid)
+    phi = sol.y.T.reshape(M + 1, m, m)
+    want_maps = phi[1:] @ np.linalg.inv(phi[:-1])
+    coarse, fine = (decoupling._block_maps(d, per) for per in (4, 8))  # h |D| ~ 0.05
+    estimate = np.abs(fine - coarse).max() / 63.0
+    true = np.abs(fine - want_maps).max()
+    assert 0.5 < estimate / true < 2.0
+    exponents, _, _ = decoupling._block_modes(d, 0, np.array([1, 0, 3, 2]))
+    want = np.linalg.eigvals(phi[-1])
+    error = matched_multiplier_error(np.exp(2 * np.pi * exponents), want)
+    assert error < 1e-10 * np.abs(want).max()

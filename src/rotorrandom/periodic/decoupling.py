@@ -110,12 +110,20 @@ EIGENVECTOR_COND_LIMIT = 1e6
 RESIDUAL_TOL = 1e-9
 #: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
 _TAIL = 1e-26
-#: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this.
-_STEP_NORM = 0.25
-#: Largest change of a block's interval maps between sub-step counts h and h/2 that is
-#: accepted (the step is sixth order: the Richardson-extrapolated maps are then about
-#: 64x closer).
-BLOCK_RTOL = 1e-12
+#: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this (the sixth-order
+#: step's error estimate is still asymptotic there: on the 41-mode block of the blade
+#: at mu = 0.8, 40 elements, the estimate below is within 4 % of the true error
+#: from h |D| = 0.75 on).
+_STEP_NORM = 0.5
+#: Largest estimated error of a block's interval maps at the finer of two sub-step
+#: counts h, h/2 (their change / 63, the step being sixth order) that is accepted; the
+#: Richardson-extrapolated maps are used. On the blade at mu = 0.8 (41-mode block at
+#: 40 elements, 27 at 20), against maps at 24 and 48 sub-steps extrapolated: the
+#: estimate at 3 and 6 sub-steps per interval is 2.2e-12 (7e-14 at 20 elements),
+#: the extrapolated maps are 4e-14 off (9e-15), near the 1e-14 rounding floor; the
+#: previous test (change <= 1e-12, accepted at 12 and 24 sub-steps) cost 4.7x the
+#: steps for the same RMS to 5e-13.
+BLOCK_RTOL = 1e-11
 #: Largest number of sub-steps per grid interval of a block.
 _MAX_PER = 256
 
@@ -569,8 +577,10 @@ def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
 
     ``d_coeffs`` are the block's Fourier coefficients (FFT order, M of them); the
     shifted block ``D_c - i centre I`` is stepped at ``h |.| <= _STEP_NORM`` at
-    first, the sub-steps doubled until the interval maps move by at most
-    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is sixth order).
+    first, the sub-steps doubled until the finer maps' error estimated from the
+    change (sixth order: the change is 63 times the finer maps' error; Hairer,
+    Norsett & Wanner 1993, *Solving ODEs I*, ch. II.4, Richardson extrapolation) is
+    at most :data:`BLOCK_RTOL`, then Richardson-extrapolated.
     A cluster closed under conjugation (``partner``, local indices, -1 outside) with
     centre 0 is stepped in the real coordinates of :func:`_real_basis` (a quarter
     of the complex arithmetic) and its maps turned back.
@@ -593,13 +603,15 @@ def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
     while True:
         fine = maps_at(2 * per)
         per *= 2
-        moved = float(np.abs(fine - coarse).max())
-        if moved <= BLOCK_RTOL or per >= _MAX_PER:
+        # the step is sixth order: the coarse maps' error is 64 times the fine maps',
+        # so the change between them is 63 times the fine maps' error
+        estimate = float(np.abs(fine - coarse).max()) / 63.0
+        if estimate <= BLOCK_RTOL or per >= _MAX_PER:
             break
         coarse = fine
-    if moved > BLOCK_RTOL:
+    if estimate > BLOCK_RTOL:
         raise DecouplingError(
-            f"a cluster block's Magnus maps move by {moved:.2g} at {per} sub-steps per "
+            f"a cluster block's Magnus maps are {estimate:.2g} off at {per} sub-steps per "
             "interval"
         )
     intervals = fine + (fine - coarse) / 63.0
