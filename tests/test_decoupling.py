@@ -207,27 +207,66 @@ def plain_fixed_point(lam, f_t, off, passes=200):
     return s
 
 
-def test_frozen_columns_give_the_fixed_point_of_all_entries():
-    # the freezing stops a group of columns when its change is below FIXED_POINT_TOL
-    # (1e-14 of |S|); at a contraction of ~0.3 a pass the rest of its passes would
-    # move it by less than half that: agreement with 200 plain passes to 1e-13
+def eigen_coordinates(M=64):
+    """The stiff system with two fast modes close together (150 and 151.5/rev) in
+    A_0's eigen-coordinates: lam, v, F's harmonics and F on M azimuths."""
     system = stiff_system(2, fast=(150.0, 151.5, 400.0))
     K = system.harmonics
     lam, v = np.linalg.eig(system.a[K].real)
     lam, v = lam.astype(complex), v.astype(complex) / np.linalg.norm(v, axis=0)
     f_coeffs = np.linalg.inv(v) @ system.a @ v
     f_coeffs[K] = 0.0
-    clusters = decoupling._components(coupling_graph(lam, f_coeffs, 0.05), lam)
-    assert any(c.size > 1 for c in clusters)  # a block, so S D couples columns
-    label = np.empty(lam.size, dtype=int)
-    for idx, c in enumerate(clusters):
-        label[c] = idx
-    off = label[:, None] != label[None, :]
-    M = 64
     f_fft = np.zeros((M, lam.size, lam.size), dtype=complex)
     f_fft[np.arange(-K, K + 1) % M] = f_coeffs
-    f_t = np.fft.ifft(f_fft, axis=0) * M
+    return lam, v, f_coeffs, np.fft.ifft(f_fft, axis=0) * M
+
+
+def off_blocks(clusters, n):
+    """True off the clusters' diagonal blocks."""
+    label = np.empty(n, dtype=int)
+    for idx, c in enumerate(clusters):
+        label[c] = idx
+    return label[:, None] != label[None, :]
+
+
+def test_frozen_columns_give_the_fixed_point_of_all_entries():
+    # the freezing stops a group of columns when its change is below FIXED_POINT_TOL
+    # (1e-14 of |S|); at a contraction of ~0.3 a pass the rest of its passes would
+    # move it by less than half that: agreement with 200 plain passes to 1e-13
+    lam, v, f_coeffs, f_t = eigen_coordinates()
+    clusters = decoupling._components(coupling_graph(lam, f_coeffs, 0.05), lam)
+    assert any(c.size > 1 for c in clusters)  # a block, so S D couples columns
+    off = off_blocks(clusters, lam.size)
     got, _ = decoupling._fixed_point(lam, f_t, off, clusters, decoupling._conjugates(lam, v))
+    want = plain_fixed_point(lam, f_t, off)
+    assert np.abs(got - want).max() < 1e-13 * max(1.0, np.abs(want).max())
+
+
+def test_carried_columns_give_the_fixed_point_of_all_entries():
+    # a previous attempt's columns carried into the next one (the merge path of
+    # decoupled_factors): an attempt with the two fast modes at 150 and 151.5/rev
+    # (and their conjugates) in one cluster, then the real clusters, where the
+    # other clusters' converged columns are frozen as they are and the rest start
+    # from the carried ones; against 200 plain passes on the real clusters from
+    # zero (the fixed point is unique: 1e-13 as in the test above)
+    lam, v, f_coeffs, f_t = eigen_coordinates()
+    partner = decoupling._conjugates(lam, v)
+    joined = coupling_graph(lam, f_coeffs, 0.05)
+    clusters = decoupling._components(joined, lam)
+    fast = np.flatnonzero(np.abs(np.abs(lam.imag) - 150.75) < 1.0)
+    assert fast.size == 4
+    assert not any(set(fast) <= set(c) for c in clusters)
+    joined[np.ix_(fast, fast)] = True
+    np.fill_diagonal(joined, False)
+    wider = decoupling._components(joined, lam)
+    kept = np.flatnonzero(np.arange(lam.size) <= partner)
+    first, _ = decoupling._fixed_point(lam, f_t, off_blocks(wider, lam.size), wider, partner)
+    carried = decoupling._Carried(first[:, :, kept], np.ones(kept.size, bool), wider)
+    reused = decoupling._reusable(carried, clusters, kept)
+    assert reused.any()
+    assert not reused.all()
+    off = off_blocks(clusters, lam.size)
+    got, _ = decoupling._fixed_point(lam, f_t, off, clusters, partner, carried)
     want = plain_fixed_point(lam, f_t, off)
     assert np.abs(got - want).max() < 1e-13 * max(1.0, np.abs(want).max())
 

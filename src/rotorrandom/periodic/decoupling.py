@@ -28,12 +28,19 @@ different clusters, iterated to a fixed point on the decoupling's own grid of
 to the grid asked for). A column of S moves with its own cluster's columns alone,
 so each group of columns is frozen once it has converged (the fast modes' columns
 in 4-6 passes, the mid modes' in about 25 on the blade at mu = 0.3, where it
-contracts by about 0.3 a pass). Where it diverges or stalls (a resonance beyond the
-first-order test) the pair that grows names two clusters, which are joined and
-widened to :data:`_WIDENING` times their frequency half-span, and it starts again,
-at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics couple
-the low modes of the blade up to about 60/rev (a cluster of 27 modes at 20
-elements, 41 at 40) (the block decoupling of periodic systems; Bittanti &
+contracts by about 0.3 a pass). Where a group of columns diverges or stalls (a
+resonance beyond the first-order test; tested per group, the groups being
+independent iterations) the pair that grows names two clusters, which are joined
+and widened to :data:`_WIDENING` times their frequency half-span, and it starts
+again, at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics
+couple the low modes of the blade up to about 60/rev at 20 elements (a cluster of
+27 modes), 240/rev at 40 (41 modes, after 5 merges). The next attempt keeps the columns that had
+converged in clusters the merge left alone (their equations are unchanged) and
+starts the others from the failed attempt's last pass, its entries inside the
+new blocks zeroed: on the blade at mu = 0.8, 40 elements, a failed attempt then
+takes 4 passes instead of 5-14 and the accepted one 9 instead of 11 (the fixed
+point in all 6 attempts 7.7 -> 3.7 s); a finer grid starts from the coarser
+grid's S, interpolated (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
 oscillator, e.g. Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear
@@ -59,9 +66,10 @@ psi_j|``; otherwise :class:`DecouplingError` is raised and
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
+import scipy.fft
 import scipy.sparse
 import scipy.sparse.csgraph
 
@@ -93,8 +101,9 @@ _GROWTH = 8.0
 _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
 #: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
-#: reverse-flow harmonics, reached in 4 widenings at 20 elements (3 failed attempts,
-#: 0.3-1 s each, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
+#: reverse-flow harmonics, reached in 5 widenings at 40 elements (5 failed attempts,
+#: 0.4 s each once they start from the previous one's columns, against 60 s for the
+#: Magnus monodromy).
 _MAX_MERGES = 8
 #: A diverging pair's cluster is widened to this many times its frequency half-span.
 _WIDENING = 1.5
@@ -132,12 +141,32 @@ class DecouplingError(ConvergenceError):
     """The slow-fast decoupling does not converge or is not resolved."""
 
 
+class _Carried(NamedTuple):
+    """The columns of S an attempt leaves for the next one (a merge, or a finer grid).
+
+    Parameters
+    ----------
+    s : ndarray (M, n, n_kept), complex
+        The kept columns of S (one of each conjugate pair) at the last pass, or
+        interpolated to a finer grid.
+    converged : ndarray (n_kept,) of bool
+        Columns whose group had converged (below :data:`FIXED_POINT_TOL`) on this grid.
+    clusters : list of ndarray
+        The clusters of the attempt.
+    """
+
+    s: np.ndarray
+    converged: np.ndarray
+    clusters: list
+
+
 class _ResonanceError(Exception):
     """The fixed point diverges through the coupling of modes i and j."""
 
-    def __init__(self, i: int, j: int) -> None:
+    def __init__(self, i: int, j: int, carried: _Carried | None = None) -> None:
         super().__init__(i, j)
         self.pair = (i, j)
+        self.carried = carried
 
 
 class DecoupledFactors(NamedTuple):
@@ -251,12 +280,13 @@ def _join_band(
 
 def _block_diagonal(
     lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
-    partner: np.ndarray,
+    partner: np.ndarray, carried: _Carried | None = None,
 ) -> tuple[int, np.ndarray, _Blocks, int]:
     """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved.
 
     ``D = Lambda + [F (I + S)]_bd`` is formed on the diagonal blocks alone (a row of
-    F times a column of S per diagonal entry), not as the full product.
+    F times a column of S per diagonal entry), not as the full product. ``carried``:
+    the columns a failed attempt on the same grid left (:func:`_fixed_point`).
     """
     K, n = f_coeffs.shape[0] // 2, lam.size
     label = np.empty(n, dtype=int)
@@ -269,7 +299,7 @@ def _block_diagonal(
         f_fft = np.zeros((M, n, n), dtype=complex)
         f_fft[ks % M] = f_coeffs
         f_t = _samples(f_fft)
-        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner)
+        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner, carried)
         diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
         diagonal += np.einsum("tii->ti", f_t)
         blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
@@ -282,6 +312,10 @@ def _block_diagonal(
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
+        # the fixed point on the finer grid starts from S interpolated to it
+        index = np.flatnonzero(kept)
+        carried = _Carried(_interpolated(s_t[:, :, index], M),
+                           np.zeros(index.size, dtype=bool), clusters)
 
 
 def _conjugates(lam: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -307,7 +341,7 @@ def _conjugates(lam: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def _series(values: np.ndarray) -> np.ndarray:
     """Fourier coefficients (FFT order) of samples on the uniform grid, axis 0."""
-    return np.fft.fft(values, axis=0) / values.shape[0]
+    return scipy.fft.fft(values, axis=0) / values.shape[0]
 
 
 def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
@@ -328,7 +362,7 @@ def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
 
 
 def _samples(coeffs: np.ndarray) -> np.ndarray:
-    return np.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
+    return scipy.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
 
 
 def _tail(coeffs: np.ndarray) -> float:
@@ -363,9 +397,29 @@ def _column_groups(
     return np.array([root(k) for k in range(count)])
 
 
+def _reusable(carried: _Carried | None, clusters: list[np.ndarray], kept: np.ndarray
+              ) -> np.ndarray:
+    """Which kept columns a failed attempt's converged values serve as they are.
+
+    Column j's equation (:func:`_fixed_point`) holds F, Lambda and the columns of
+    S in its own cluster alone, masked to the rows outside that cluster: where
+    the cluster is the same set of modes as in the failed attempt, so is the
+    equation and so its fixed point, and a column that had converged there is
+    converged here (on the same grid).
+    """
+    same = np.zeros(kept.size, dtype=bool)
+    if carried is None:
+        return same
+    before = {frozenset(c.tolist()) for c in carried.clusters}
+    for c in clusters:
+        if frozenset(c.tolist()) in before:
+            same[np.isin(kept, c)] = True
+    return same & carried.converged
+
+
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
-    partner: np.ndarray,
+    partner: np.ndarray, carried: _Carried | None = None,
 ) -> tuple[np.ndarray, int]:
     """The decoupling S(t) on the grid, by fixed-point passes in the harmonic domain.
 
@@ -381,7 +435,11 @@ def _fixed_point(
     independent block): on the blade the fast modes' columns converge in 4-6
     passes, the mid modes' (near-resonant with the low cluster at harmonics 8-11)
     in 25, and a pass costs the columns still moving (35-50 % of the work of
-    iterating all columns to the last pass).
+    iterating all columns to the last pass). A failed attempt (a divergence,
+    :class:`_ResonanceError`) carries its columns to the next one, which keeps
+    those converged in clusters the merge left as they were (:func:`_reusable`;
+    on the blade at mu = 0.8 the fast modes' columns, iterated once instead of in
+    each of the 5 attempts).
     """
     M, n = f_t.shape[:2]
     kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
@@ -395,17 +453,34 @@ def _fixed_point(
     blocks = [c for c in clusters if c.size > 1]
     group = _column_groups(clusters, col, partner, kept.size)
     s = np.zeros((M, n, kept.size), dtype=complex)
-    active = np.arange(kept.size)
+    if carried is not None and carried.s.shape[0] != M:
+        carried = None
+    reuse = _reusable(carried, clusters, kept)
+    # a group is frozen from the start only with all its columns reused
+    partial = np.zeros(kept.size, dtype=bool)
+    np.logical_or.at(partial, group, ~reuse)
+    reuse &= ~partial[group]
+    if carried is not None:
+        # every other column starts from the carried one (finite ones), its entries
+        # in the merged clusters' blocks zeroed: the fixed point is the same from any
+        # start it converges from, and this one is near it but for the resonant pair
+        finite = np.isfinite(carried.s).all(axis=(0, 1))
+        s[:, :, finite] = carried.s[:, :, finite] * off[:, kept[finite]][None]
+    active = np.flatnonzero(~reuse)
+    frozen_scale = max(1.0, float(np.abs(s).max()))
     work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
-    change = scale = best = last = np.inf
-    frozen_scale = 1.0
-    slow = 0
+    change = scale = np.inf
+    # each group's largest change: the best and last so far, and its slow passes
+    best = np.full(kept.size, np.inf)
+    last = np.full(kept.size, np.inf)
+    slow = np.zeros(kept.size, dtype=int)
     for passes in range(1, MAX_PASSES + 1):
         new, moved = work.step()
-        change = float(moved.max())
+        column = moved.max(axis=0)
+        change = float(column.max())
         scale = max(frozen_scale, float(np.abs(new).max()))
         done = np.ones(kept.size, dtype=bool)
-        done[active] = moved.max(axis=0) <= FIXED_POINT_TOL * scale
+        done[active] = column <= FIXED_POINT_TOL * scale
         moving = np.zeros(kept.size, dtype=bool)
         np.logical_or.at(moving, group, ~done)
         if not moving.any():
@@ -415,14 +490,27 @@ def _fixed_point(
             rest = np.flatnonzero(col < 0)
             full[:, :, rest] = np.conj(s[:, partner][:, :, col[partner[rest]]])
             return full, passes
-        slow = slow + 1 if change > _SLOW_RATE * last else 0
-        best, last = min(best, change), change
-        if not np.isfinite(change) or change > _GROWTH * best or slow >= 3:
+        # the divergence test per group (the groups are independent iterations: a
+        # slowly growing one is seen before it dominates the largest change)
+        mine = np.zeros(kept.size)
+        np.maximum.at(mine, group[active], np.where(np.isfinite(column), column, np.inf))
+        live = np.zeros(kept.size, dtype=bool)
+        live[group[active]] = True
+        live &= moving
+        slow = np.where(live & (mine > _SLOW_RATE * last), slow + 1, 0)
+        best = np.where(live, np.minimum(best, mine), best)
+        last = np.where(live, mine, last)
+        diverging = live & ((mine > _GROWTH * best) | (slow >= 3) | ~np.isfinite(mine))
+        if diverging.any():
             # a resonance the first-order test did not see (two modes meeting at a
-            # harmonic beyond K): the entry that grows most names the pair to join
-            i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
-                                    moved.shape)
-            raise _ResonanceError(int(i), int(kept[active[j]]))
+            # harmonic beyond K): the entry that grows most in a diverging group
+            # names the pair to join
+            grown = np.where(diverging[group[active]][None, :], moved, -1.0)
+            i, j = np.unravel_index(np.argmax(np.where(np.isfinite(grown), grown, np.inf)),
+                                    grown.shape)
+            s[:, :, active] = new
+            raise _ResonanceError(int(i), int(kept[active[j]]),
+                                  _Carried(s, ~moving[group], clusters))
         still = moving[group]
         if still[active].all():
             work.s = new
@@ -463,16 +551,25 @@ class _ActiveColumns:
             mine = c[col[c] >= 0]
             if mine.size == 0 or local[col[mine[0]]] < 0:  # conjugate block, or frozen
                 continue
-            source = [(local[col[k]], False) if col[k] >= 0
-                      else (local[col[partner[k]]], True) for k in c]
-            self.blocks.append((c, source, local[col[mine]], np.flatnonzero(col[c] >= 0)))
+            conj = col[c] < 0
+            source = local[np.where(conj, col[partner[c]], col[c])]
+            self.blocks.append((c, (source, conj), local[col[mine]],
+                                np.flatnonzero(~conj)))
+        self.rows = np.arange(partner.size)
 
-    def _columns(self, x: np.ndarray, source: list[tuple[int, bool]],
-                 rows: Any = slice(None)) -> np.ndarray:
-        """Columns of the full matrix from the active kept columns x (conjugates of kept)."""
-        out = [np.conj(x[:, self.partner, j][:, rows]) if conj else x[:, rows, j]
-               for j, conj in source]
-        return np.stack(out, axis=-1)
+    def _columns(self, x: np.ndarray, source: tuple[np.ndarray, np.ndarray],
+                 rows: np.ndarray | None = None) -> np.ndarray:
+        """Columns of the full matrix from the active kept columns x (conjugates of kept).
+
+        ``source``: each column's local kept column and whether it is that column's
+        conjugate (``S_ij' = conj(S_i'j)``, rows through ``partner``).
+        """
+        rows = self.rows if rows is None else rows
+        where, conj = source
+        out = np.empty((x.shape[0], rows.size, where.size), dtype=x.dtype)
+        out[:, :, ~conj] = x[:, rows[:, None], where[~conj][None, :]]
+        out[:, :, conj] = np.conj(x[:, self.partner[rows][:, None], where[conj][None, :]])
+        return out
 
     def step(self) -> tuple[np.ndarray, np.ndarray]:
         """One pass: the new active columns of S and each entry's largest change."""
@@ -489,9 +586,9 @@ class _ActiveColumns:
         for where, extra in products:
             g[:, :, where] -= extra
         # the division by i q - lambda_i + lambda_j (zero on the diagonal blocks)
-        new = np.fft.fft(g, axis=0)
+        new = scipy.fft.fft(g, axis=0)
         new *= self.inv
-        new = np.fft.ifft(new, axis=0)
+        new = scipy.fft.ifft(new, axis=0)
         moved = np.abs(new - s).max(axis=0)
         return new, moved
 
@@ -533,12 +630,12 @@ def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray
 
         def at(offset: float) -> np.ndarray:
             phase = np.exp(1j * q * offset)[:, None, None]
-            return np.fft.irfft(harmonics * phase, n=M, axis=0) * M
+            return scipy.fft.irfft(harmonics * phase, n=M, axis=0) * M
     else:
         q = np.fft.fftfreq(M, 1.0 / M)
 
         def at(offset: float) -> np.ndarray:
-            return np.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
+            return scipy.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
 
     maps = np.broadcast_to(np.eye(m, dtype=float if real else complex), (M, m, m)).copy()
     for step in range(per):
@@ -659,13 +756,13 @@ def centred_periodic_modes(
     q = np.fft.fftfreq(M, 1.0 / M)
     for _ in range(8):
         modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-        energy = (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+        energy = (np.abs(scipy.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
         shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
         if not np.any(shift):
             return exponents, modes, energy
         exponents = exponents + 1j * shift
     modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-    return exponents, modes, (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+    return exponents, modes, (np.abs(scipy.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
 
 
 @one_blas_thread()
@@ -713,13 +810,16 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     # the fixed point on its own grid (doubled until S and D are resolved), then
     # interpolated to the grid asked for
     M = 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length()
+    carried = None
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
-            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner)
+            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner,
+                                                  carried)
             break
         except _ResonanceError as resonance:
             _join_band(joined, lam, clusters, resonance.pair, partner)
+            carried = resonance.carried
     else:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
@@ -762,14 +862,14 @@ def _floquet_residual(a: np.ndarray, psi: np.ndarray, exponents: np.ndarray) -> 
     M = psi.shape[0]
     K = a.shape[0] // 2
     q = np.fft.fftfreq(M, 1.0 / M)
-    dpsi = np.fft.fft(psi, axis=0)
+    dpsi = scipy.fft.fft(psi, axis=0)
     dpsi *= (1j * q)[:, None, None]
-    dpsi = np.fft.ifft(dpsi, axis=0)
+    dpsi = scipy.fft.ifft(dpsi, axis=0)
     # A(t) is real: from its harmonics 0..K by a real inverse FFT, and times Psi as a
     # real matrix times Psi's real and imaginary parts side by side (a view)
     half = np.zeros((M // 2 + 1, *a.shape[1:]), dtype=complex)
     half[: K + 1] = a[K:]
-    a_t = np.fft.irfft(half, n=M, axis=0) * M
+    a_t = scipy.fft.irfft(half, n=M, axis=0) * M
     a_psi = (a_t @ np.ascontiguousarray(psi).view(np.float64)).view(complex)
     dpsi -= a_psi
     dpsi += psi * exponents[None, None, :]  # the residual
