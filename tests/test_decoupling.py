@@ -262,7 +262,7 @@ def test_carried_columns_give_the_fixed_point_of_all_entries():
     kept = np.flatnonzero(np.arange(lam.size) <= partner)
     first, _ = decoupling._fixed_point(lam, f_t, off_blocks(wider, lam.size), wider, partner)
     carried = decoupling._Carried(first[:, :, kept], np.ones(kept.size, bool), wider)
-    reused = decoupling._reusable(carried, clusters, kept)
+    reused, _ = decoupling._reusable(carried, clusters, kept)
     assert reused.any()
     assert not reused.all()
     off = off_blocks(clusters, lam.size)

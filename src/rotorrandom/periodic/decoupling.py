@@ -34,12 +34,12 @@ independent iterations) the pair that grows names two clusters, which are joined
 and widened to :data:`_WIDENING` times their frequency half-span, and it starts
 again, at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics
 couple the low modes of the blade up to about 60/rev at 20 elements (a cluster of
-27 modes), 240/rev at 40 (41 modes, after 5 merges). The next attempt keeps the columns that had
-converged in clusters the merge left alone (their equations are unchanged) and
-starts the others from the failed attempt's last pass, its entries inside the
-new blocks zeroed: on the blade at mu = 0.8, 40 elements, a failed attempt then
-takes 4 passes instead of 5-14 and the accepted one 9 instead of 11 (the fixed
-point in all 6 attempts 7.7 -> 3.7 s); a finer grid starts from the coarser
+27 modes), 240/rev at 40 (41 modes, after 5 merges). The next attempt keeps
+the columns that had converged in clusters the merge left alone (their equations
+are unchanged), goes on with the other columns of those clusters from where they
+were, and starts the merged clusters' columns from zero: on the blade at mu =
+0.8 a failed attempt then takes 4 passes instead of 5-14 (the fixed point in all
+6 attempts at 40 elements 7.7 -> 3.4 s); a finer grid starts from the coarser
 grid's S, interpolated (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
@@ -280,13 +280,14 @@ def _join_band(
 
 def _block_diagonal(
     lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
-    partner: np.ndarray, carried: _Carried | None = None,
+    partner: np.ndarray, carried: _Carried | None = None, grids: dict | None = None,
 ) -> tuple[int, np.ndarray, _Blocks, int]:
     """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved.
 
     ``D = Lambda + [F (I + S)]_bd`` is formed on the diagonal blocks alone (a row of
     F times a column of S per diagonal entry), not as the full product. ``carried``:
-    the columns a failed attempt on the same grid left (:func:`_fixed_point`).
+    the columns a failed attempt on the same grid left (:func:`_fixed_point`);
+    ``grids``: F on each grid and the harmonic divisions, kept across attempts.
     """
     K, n = f_coeffs.shape[0] // 2, lam.size
     label = np.empty(n, dtype=int)
@@ -295,11 +296,14 @@ def _block_diagonal(
     off = label[:, None] != label[None, :]
     ks = np.arange(-K, K + 1)
     kept = np.arange(n) <= partner  # S's other columns are conjugates: the same tail
+    grids = {} if grids is None else grids
     while True:
-        f_fft = np.zeros((M, n, n), dtype=complex)
-        f_fft[ks % M] = f_coeffs
-        f_t = _samples(f_fft)
-        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner, carried)
+        if M not in grids:
+            f_fft = np.zeros((M, n, n), dtype=complex)
+            f_fft[ks % M] = f_coeffs
+            grids[M] = (_samples(f_fft), _inverse_divisors(lam, np.flatnonzero(kept), M))
+        f_t, inverse = grids[M]
+        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner, carried, inverse)
         diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
         diagonal += np.einsum("tii->ti", f_t)
         blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
@@ -398,28 +402,46 @@ def _column_groups(
 
 
 def _reusable(carried: _Carried | None, clusters: list[np.ndarray], kept: np.ndarray
-              ) -> np.ndarray:
-    """Which kept columns a failed attempt's converged values serve as they are.
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Which kept columns a failed attempt's values serve: as they are, and as a start.
 
     Column j's equation (:func:`_fixed_point`) holds F, Lambda and the columns of
     S in its own cluster alone, masked to the rows outside that cluster: where
     the cluster is the same set of modes as in the failed attempt, so is the
-    equation and so its fixed point, and a column that had converged there is
-    converged here (on the same grid).
+    equation and so its fixed point. A column that had converged there is
+    converged here (on the same grid); one that had not goes on from where it
+    was (the same iteration). The columns of the merged clusters start from zero:
+    started from the diverged attempt's values, the new cluster of 27 modes of the
+    blade at mu = 0.8, 20 elements, is taken for diverging too (a growing
+    component that passes from zero do not reach in their 10 passes) and is
+    widened twice more, to 35 modes.
+
+    Returns
+    -------
+    converged, same : ndarray (n_kept,) of bool
     """
     same = np.zeros(kept.size, dtype=bool)
     if carried is None:
-        return same
+        return same, same
     before = {frozenset(c.tolist()) for c in carried.clusters}
     for c in clusters:
         if frozenset(c.tolist()) in before:
             same[np.isin(kept, c)] = True
-    return same & carried.converged
+    return same & carried.converged, same
+
+
+def _inverse_divisors(lam: np.ndarray, kept: np.ndarray, M: int) -> np.ndarray:
+    """``1 / (i q - lambda_i + lambda_j)`` (M, n, kept columns), zero at resonances."""
+    q = np.fft.fftfreq(M, 1.0 / M)
+    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
+    live = np.abs(divisor) >= _RESONANT
+    return np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
 
 
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
     partner: np.ndarray, carried: _Carried | None = None,
+    inverse: np.ndarray | None = None,
 ) -> tuple[np.ndarray, int]:
     """The decoupling S(t) on the grid, by fixed-point passes in the harmonic domain.
 
@@ -445,27 +467,25 @@ def _fixed_point(
     kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
     col = np.full(n, -1)
     col[kept] = np.arange(kept.size)
-    q = np.fft.fftfreq(M, 1.0 / M)
-    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
+    if inverse is None:
+        inverse = _inverse_divisors(lam, kept, M)
     # zero on the clusters' diagonal blocks: the division also takes the off-block part
-    live = off[:, kept][None] & (np.abs(divisor) >= _RESONANT)
-    inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
+    inv = (inverse, off[:, kept])
     blocks = [c for c in clusters if c.size > 1]
     group = _column_groups(clusters, col, partner, kept.size)
     s = np.zeros((M, n, kept.size), dtype=complex)
     if carried is not None and carried.s.shape[0] != M:
         carried = None
-    reuse = _reusable(carried, clusters, kept)
+    reuse, same = _reusable(carried, clusters, kept)
     # a group is frozen from the start only with all its columns reused
     partial = np.zeros(kept.size, dtype=bool)
     np.logical_or.at(partial, group, ~reuse)
     reuse &= ~partial[group]
     if carried is not None:
-        # every other column starts from the carried one (finite ones), its entries
-        # in the merged clusters' blocks zeroed: the fixed point is the same from any
-        # start it converges from, and this one is near it but for the resonant pair
-        finite = np.isfinite(carried.s).all(axis=(0, 1))
-        s[:, :, finite] = carried.s[:, :, finite] * off[:, kept[finite]][None]
+        # the other columns of unchanged clusters go on from the carried ones
+        # (finite ones); those of the merged clusters start from zero
+        start = same & np.isfinite(carried.s).all(axis=(0, 1))
+        s[:, :, start] = carried.s[:, :, start]
     active = np.flatnonzero(~reuse)
     frozen_scale = max(1.0, float(np.abs(s).max()))
     work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
@@ -534,18 +554,21 @@ class _ActiveColumns:
     """
 
     def __init__(self, f_t: np.ndarray, kept: np.ndarray, col: np.ndarray,
-                 partner: np.ndarray, blocks: list[np.ndarray], inv: np.ndarray,
-                 s: np.ndarray, active: np.ndarray) -> None:
+                 partner: np.ndarray, blocks: list[np.ndarray],
+                 inv: tuple[np.ndarray, np.ndarray], s: np.ndarray,
+                 active: np.ndarray) -> None:
         self.f_t = f_t
         self.f_a = f_t[:, :, kept[active]]
-        self.inv = inv[:, :, active]
+        inverse, off = inv  # the divisions, and the off-block mask of the kept columns
+        self.inv = inverse[:, :, active] * off[None, :, active]
         self.s = s[:, :, active]
         self.diagonal = (kept[active], np.arange(active.size))
         local = np.full(kept.size, -1)
         local[active] = np.arange(active.size)
         self.partner = partner
-        # per active block: (where each of its modes' columns is, conjugated or not;
-        # local columns of its kept modes)
+        # per active block: its modes that are kept columns and those that are the
+        # conjugates of kept ones (each with the local column it comes from), and
+        # the local columns of its kept modes
         self.blocks = []
         for c in blocks:
             mine = c[col[c] >= 0]
@@ -553,22 +576,23 @@ class _ActiveColumns:
                 continue
             conj = col[c] < 0
             source = local[np.where(conj, col[partner[c]], col[c])]
-            self.blocks.append((c, (source, conj), local[col[mine]],
-                                np.flatnonzero(~conj)))
-        self.rows = np.arange(partner.size)
+            self.blocks.append((c[~conj], source[~conj], c[conj], source[conj],
+                                local[col[mine]]))
 
-    def _columns(self, x: np.ndarray, source: tuple[np.ndarray, np.ndarray],
-                 rows: np.ndarray | None = None) -> np.ndarray:
-        """Columns of the full matrix from the active kept columns x (conjugates of kept).
+    def _block_product(self, s: np.ndarray, g: np.ndarray,
+                       block: tuple[np.ndarray, ...]) -> np.ndarray:
+        """``S_{:,c} [F (I + S)]_{c,c}`` at the block's kept columns, from kept columns.
 
-        ``source``: each column's local kept column and whether it is that column's
-        conjugate (``S_ij' = conj(S_i'j)``, rows through ``partner``).
+        The block's columns of S that are conjugates of kept ones are
+        ``S_{:,k'} = conj(P S_{:,k})`` (P the row permutation ``partner``), so their
+        share of the product is ``P conj(S_{:,k} conj(Y))``: two products on the
+        kept columns instead of gathering the conjugate columns.
         """
-        rows = self.rows if rows is None else rows
-        where, conj = source
-        out = np.empty((x.shape[0], rows.size, where.size), dtype=x.dtype)
-        out[:, :, ~conj] = x[:, rows[:, None], where[~conj][None, :]]
-        out[:, :, conj] = np.conj(x[:, self.partner[rows][:, None], where[conj][None, :]])
+        plain, plain_at, mirrored, mirrored_at, where = block
+        y = g[:, :, where]
+        out = s[:, :, plain_at] @ y[:, plain]
+        if mirrored.size:
+            out += np.conj(s[:, :, mirrored_at] @ np.conj(y[:, mirrored]))[:, self.partner]
         return out
 
     def step(self) -> tuple[np.ndarray, np.ndarray]:
@@ -578,9 +602,9 @@ class _ActiveColumns:
         g += self.f_a  # F (I + S)
         d = g[:, self.diagonal[0], self.diagonal[1]]  # its diagonal at these columns
         products = [
-            (where, self._columns(s, source) @ self._columns(g, source, c)[:, :, mine]
-             - s[:, :, where] * d[:, None, where])
-            for c, source, where, mine in self.blocks
+            (block[-1], self._block_product(s, g, block) - s[:, :, block[-1]]
+             * d[:, None, block[-1]])
+            for block in self.blocks
         ]
         g -= s * d[:, None, :]  # less S times the diagonal blocks (their off part)
         for where, extra in products:
@@ -811,11 +835,12 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     # interpolated to the grid asked for
     M = 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length()
     carried = None
+    grids: dict = {}
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
             M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner,
-                                                  carried)
+                                                  carried, grids)
             break
         except _ResonanceError as resonance:
             _join_band(joined, lam, clusters, resonance.pair, partner)
