@@ -24,7 +24,7 @@ where S solves the periodic Riccati-type equation (the off-block part of
 
 harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
 different clusters, iterated to a fixed point on the decoupling's own grid of
-``4 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
+``2 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
 to the grid asked for). A column of S moves with its own cluster's columns alone,
 so each group of columns is frozen once it has converged (the fast modes' columns
 in 4-6 passes, the mid modes' in about 25 on the blade at mu = 0.3, where it
@@ -34,7 +34,7 @@ independent iterations) the pair that grows names two clusters, which are joined
 and widened to :data:`_WIDENING` times their frequency half-span, and it starts
 again, at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics
 couple the low modes of the blade up to about 60/rev at 20 elements (a cluster of
-27 modes), 240/rev at 40 (41 modes, after 5 merges). The next attempt keeps
+27 modes), beyond 120/rev at 40 (35 modes, after 5 merges). The next attempt keeps
 the columns that had converged in clusters the merge left alone (their equations
 are unchanged), goes on with the other columns of those clusters from where they
 were, and starts the merged clusters' columns from zero: on the blade at mu =
@@ -107,8 +107,13 @@ _SLOW_RATE = 0.7
 _MAX_MERGES = 8
 #: A diverging pair's cluster is widened to this many times its frequency half-span.
 _WIDENING = 1.5
-#: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
-_GRID_FACTOR = 4
+#: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved,
+#: each finer grid starting from the coarser S interpolated, which converges there in
+#: 1-2 passes). 2 rather than 4: the merges are found at half the cost of a pass (on
+#: the blade at mu = 0.8 the same pairs but the last, at 40 elements a 35-mode cluster
+#: resolved at 1024 azimuths instead of a 41-mode one at 512; decoupled_factors
+#: 7.0 -> 6.4 s at 40 elements, 1.8 -> 1.4 s at 20, 1.2 -> 0.9 s at mu = 0.3).
+_GRID_FACTOR = 2
 #: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
 #: harmonics, e.g. reverse flow at mu = 0.8) the Magnus monodromy is cheaper.
 MAX_SAMPLES = 1024
@@ -799,7 +804,7 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
         Fourier coefficients of A(t), harmonics -K..K (``PeriodicSystem.a``).
     samples : int
         Azimuths M of the grid of the result (a power of two). The fixed point runs
-        on its own grid of ``4 (2K + 1)`` azimuths rounded up to a power of two,
+        on its own grid of ``2 (2K + 1)`` azimuths rounded up to a power of two,
         doubled while the series of S or of the blocks are not resolved, and S and
         D are interpolated to ``samples`` when that is finer.
 
