@@ -309,15 +309,15 @@ def _block_diagonal(
             grids[M] = (_samples(f_fft), _inverse_divisors(lam, np.flatnonzero(kept), M))
         f_t, inverse = grids[M]
         s_t, passes = _fixed_point(lam, f_t, off, clusters, partner, carried, inverse)
-        diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
-        diagonal += np.einsum("tii->ti", f_t)
-        blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
-                  + np.diag(lam[c]) for c in clusters if c.size > 1]
-        d = _Blocks(diagonal, blocks)
-        tail = max([_tail(_series(s_t[:, :, kept])), _tail(_series(diagonal))]
-                   + [_tail(_series(block)) for block in blocks])
-        if tail <= _TAIL:
-            return M, s_t, d, passes
+        if _tail(_series(s_t[:, :, kept])) <= _TAIL:  # then D, formed only here
+            diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
+            diagonal += np.einsum("tii->ti", f_t)
+            blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
+                      + np.diag(lam[c]) for c in clusters if c.size > 1]
+            tail = max([_tail(_series(diagonal))]
+                       + [_tail(_series(block)) for block in blocks])
+            if tail <= _TAIL:
+                return M, s_t, _Blocks(diagonal, blocks), passes
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
