@@ -125,18 +125,19 @@ RESIDUAL_TOL = 1e-9
 #: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
 _TAIL = 1e-26
 #: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this (the sixth-order
-#: step's error estimate is still asymptotic there: on the 41-mode block of the blade
-#: at mu = 0.8, 40 elements, the estimate below is within 4 % of the true error
-#: from h |D| = 0.75 on).
-_STEP_NORM = 0.5
+#: step's error estimate is still asymptotic there: on the blocks of the blade at
+#: mu = 0.8 (35 modes at 40 elements, 27 at 20) the estimate below is within 2 % of
+#: the true error at h |D| = 0.75, 1.5 sub-steps of 2 per interval; the Magnus
+#: series converges for h |D| < pi).
+_STEP_NORM = 0.75
 #: Largest estimated error of a block's interval maps at the finer of two sub-step
 #: counts h, h/2 (their change / 63, the step being sixth order) that is accepted; the
-#: Richardson-extrapolated maps are used. On the blade at mu = 0.8 (41-mode block at
+#: Richardson-extrapolated maps are used. On the blade at mu = 0.8 (a 35-mode block at
 #: 40 elements, 27 at 20), against maps at 24 and 48 sub-steps extrapolated: the
-#: estimate at 3 and 6 sub-steps per interval is 2.2e-12 (7e-14 at 20 elements),
-#: the extrapolated maps are 4e-14 off (9e-15), near the 1e-14 rounding floor; the
-#: previous test (change <= 1e-12, accepted at 12 and 24 sub-steps) cost 4.7x the
-#: steps for the same RMS to 5e-13.
+#: estimate at 2 and 4 sub-steps per interval is 4.7e-12 (8e-13 at 20 elements), the
+#: extrapolated maps 9e-14 off (1e-14, the rounding floor); the previous test
+#: (change <= 1e-12, accepted at 12 and 24 sub-steps) cost 7x the steps for the
+#: same RMS to 5e-13.
 BLOCK_RTOL = 1e-11
 #: Largest number of sub-steps per grid interval of a block.
 _MAX_PER = 256
