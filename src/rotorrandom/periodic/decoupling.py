@@ -122,8 +122,12 @@ MAX_SAMPLES = 1024
 EIGENVECTOR_COND_LIMIT = 1e6
 #: Relative residual of the Floquet equation that accepts the factorisation.
 RESIDUAL_TOL = 1e-9
-#: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
-_TAIL = 1e-26
+#: Relative energy of S's and the blocks' series above M/4 that counts as resolved
+#: (amplitudes about 3e-13; the periodic modes' own test in floquet_factor is 1e-20).
+#: 1e-25 rather than 1e-26: on the blade at mu = 0.8, 40 elements, S on 512 azimuths
+#: has 2.3e-26 above harmonic 128 (3e-29 above 256, from 1024 azimuths), and the RMS
+#: from it equals that from S on 1024 azimuths to 1e-14, at 1 s less.
+_TAIL = 1e-25
 #: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this (the sixth-order
 #: step's error estimate is still asymptotic there: on the blocks of the blade at
 #: mu = 0.8 (35 modes at 40 elements, 27 at 20) the estimate below is within 2 % of
@@ -359,7 +363,7 @@ def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
 
     Trigonometric interpolation: the Fourier coefficients padded with zeros above
     the coarse grid's Nyquist harmonic, whose own coefficient is split between +-M/2
-    (exact for a series whose energy there is below the tail test's 1e-26).
+    (exact for a series whose energy there is below the tail test's 1e-25).
     """
     M = values.shape[0]
     coeffs = _series(values)
@@ -656,7 +660,7 @@ def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray
     if real:
         q = np.arange(M // 2 + 1)
         harmonics = shifted[: M // 2 + 1].copy()
-        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-26)
+        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-25)
 
         def at(offset: float) -> np.ndarray:
             phase = np.exp(1j * q * offset)[:, None, None]
