@@ -440,6 +440,20 @@ def _reusable(carried: _Carried | None, clusters: list[np.ndarray], kept: np.nda
     return same & carried.converged, same
 
 
+def _all_columns(s: np.ndarray, partner: np.ndarray) -> np.ndarray:
+    """S (M, n, n) from its kept columns (one of each conjugate pair, real modes):
+    ``S_{:,j'} = conj(P S_{:,j})``, P the row permutation ``partner``."""
+    M, n, _ = s.shape
+    kept = np.flatnonzero(np.arange(n) <= partner)
+    col = np.full(n, -1)
+    col[kept] = np.arange(kept.size)
+    full = np.empty((M, n, n), dtype=complex)
+    full[:, :, kept] = s
+    rest = np.flatnonzero(col < 0)
+    full[:, :, rest] = np.conj(s[:, partner[:, None], col[partner[rest]][None, :]])
+    return full
+
+
 def _inverse_divisors(lam: np.ndarray, kept: np.ndarray, M: int) -> np.ndarray:
     """``1 / (i q - lambda_i + lambda_j)`` (M, n, kept columns), zero at resonances."""
     q = np.fft.fftfreq(M, 1.0 / M)
@@ -515,11 +529,7 @@ def _fixed_point(
         np.logical_or.at(moving, group, ~done)
         if not moving.any():
             s[:, :, active] = new
-            full = np.empty((M, n, n), dtype=complex)
-            full[:, :, kept] = s
-            rest = np.flatnonzero(col < 0)
-            full[:, :, rest] = np.conj(s[:, partner][:, :, col[partner[rest]]])
-            return full, passes
+            return _all_columns(s, partner), passes
         # the divergence test per group (the groups are independent iterations: a
         # slowly growing one is seen before it dominates the largest change)
         mine = np.zeros(kept.size)
@@ -859,8 +869,10 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
         )
-    if samples > M:
-        s_t, M = _interpolated(s_t, samples), samples
+    if samples > M:  # S from its kept columns interpolated (the others are conjugates)
+        s_t = _all_columns(_interpolated(s_t[:, :, np.arange(n) <= partner], samples),
+                           partner)
+        M = samples
         d_t = _Blocks(_interpolated(d_t.diagonal, samples),
                       [_interpolated(block, samples) for block in d_t.blocks])
     # Psi = V (I + S) Y with Y block diagonal: each cluster's columns of V (I + S)
