@@ -39,7 +39,8 @@ the columns that had converged in clusters the merge left alone (their equations
 are unchanged), goes on with the other columns of those clusters from where they
 were, and starts the merged clusters' columns from zero: on the blade at mu =
 0.8 a failed attempt then takes 4 passes instead of 5-14 (the fixed point in all
-6 attempts at 40 elements 7.7 -> 3.4 s); a finer grid starts from the coarser
+6 attempts at 40 elements 7.7 -> 2.1 s, with the coarser starting grid of
+:data:`_GRID_FACTOR`); a finer grid starts from the coarser
 grid's S, interpolated (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
@@ -102,8 +103,8 @@ _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
 #: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
 #: reverse-flow harmonics, reached in 5 widenings at 40 elements (5 failed attempts,
-#: 0.4 s each once they start from the previous one's columns, against 60 s for the
-#: Magnus monodromy).
+#: 0.15-0.3 s each on 256 azimuths once they carry the previous one's columns,
+#: against 60 s for the Magnus monodromy).
 _MAX_MERGES = 8
 #: A diverging pair's cluster is widened to this many times its frequency half-span.
 _WIDENING = 1.5
