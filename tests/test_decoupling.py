@@ -207,27 +207,66 @@ def plain_fixed_point(lam, f_t, off, passes=200):
     return s
 
 
-def test_frozen_columns_give_the_fixed_point_of_all_entries():
-    # the freezing stops a group of columns when its change is below FIXED_POINT_TOL
-    # (1e-14 of |S|); at a contraction of ~0.3 a pass the rest of its passes would
-    # move it by less than half that: agreement with 200 plain passes to 1e-13
+def eigen_coordinates(M=64):
+    """The stiff system with two fast modes close together (150 and 151.5/rev) in
+    A_0's eigen-coordinates: lam, v, F's harmonics and F on M azimuths."""
     system = stiff_system(2, fast=(150.0, 151.5, 400.0))
     K = system.harmonics
     lam, v = np.linalg.eig(system.a[K].real)
     lam, v = lam.astype(complex), v.astype(complex) / np.linalg.norm(v, axis=0)
     f_coeffs = np.linalg.inv(v) @ system.a @ v
     f_coeffs[K] = 0.0
-    clusters = decoupling._components(coupling_graph(lam, f_coeffs, 0.05), lam)
-    assert any(c.size > 1 for c in clusters)  # a block, so S D couples columns
-    label = np.empty(lam.size, dtype=int)
-    for idx, c in enumerate(clusters):
-        label[c] = idx
-    off = label[:, None] != label[None, :]
-    M = 64
     f_fft = np.zeros((M, lam.size, lam.size), dtype=complex)
     f_fft[np.arange(-K, K + 1) % M] = f_coeffs
-    f_t = np.fft.ifft(f_fft, axis=0) * M
+    return lam, v, f_coeffs, np.fft.ifft(f_fft, axis=0) * M
+
+
+def off_blocks(clusters, n):
+    """True off the clusters' diagonal blocks."""
+    label = np.empty(n, dtype=int)
+    for idx, c in enumerate(clusters):
+        label[c] = idx
+    return label[:, None] != label[None, :]
+
+
+def test_frozen_columns_give_the_fixed_point_of_all_entries():
+    # the freezing stops a group of columns when its change is below FIXED_POINT_TOL
+    # (1e-14 of |S|); at a contraction of ~0.3 a pass the rest of its passes would
+    # move it by less than half that: agreement with 200 plain passes to 1e-13
+    lam, v, f_coeffs, f_t = eigen_coordinates()
+    clusters = decoupling._components(coupling_graph(lam, f_coeffs, 0.05), lam)
+    assert any(c.size > 1 for c in clusters)  # a block, so S D couples columns
+    off = off_blocks(clusters, lam.size)
     got, _ = decoupling._fixed_point(lam, f_t, off, clusters, decoupling._conjugates(lam, v))
+    want = plain_fixed_point(lam, f_t, off)
+    assert np.abs(got - want).max() < 1e-13 * max(1.0, np.abs(want).max())
+
+
+def test_carried_columns_give_the_fixed_point_of_all_entries():
+    # a previous attempt's columns carried into the next one (the merge path of
+    # decoupled_factors): an attempt with the two fast modes at 150 and 151.5/rev
+    # (and their conjugates) in one cluster, then the real clusters, where the
+    # other clusters' converged columns are frozen as they are and the rest start
+    # from the carried ones; against 200 plain passes on the real clusters from
+    # zero (the fixed point is unique: 1e-13 as in the test above)
+    lam, v, f_coeffs, f_t = eigen_coordinates()
+    partner = decoupling._conjugates(lam, v)
+    joined = coupling_graph(lam, f_coeffs, 0.05)
+    clusters = decoupling._components(joined, lam)
+    fast = np.flatnonzero(np.abs(np.abs(lam.imag) - 150.75) < 1.0)
+    assert fast.size == 4
+    assert not any(set(fast) <= set(c) for c in clusters)
+    joined[np.ix_(fast, fast)] = True
+    np.fill_diagonal(joined, False)
+    wider = decoupling._components(joined, lam)
+    kept = np.flatnonzero(np.arange(lam.size) <= partner)
+    first, _ = decoupling._fixed_point(lam, f_t, off_blocks(wider, lam.size), wider, partner)
+    carried = decoupling._Carried(first[:, :, kept], np.ones(kept.size, bool), wider)
+    reused, _ = decoupling._reusable(carried, clusters, kept)
+    assert reused.any()
+    assert not reused.all()
+    off = off_blocks(clusters, lam.size)
+    got, _ = decoupling._fixed_point(lam, f_t, off, clusters, partner, carried)
     want = plain_fixed_point(lam, f_t, off)
     assert np.abs(got - want).max() < 1e-13 * max(1.0, np.abs(want).max())
 
@@ -328,3 +367,39 @@ def test_widened_clusters_at_high_advance_ratio_against_the_magnus_monodromy(mon
     want = _magnus_factors(system, 256, default_substeps_per_rev(system))
     assert matched_multiplier_error(np.exp(2 * np.pi * got.exponents), want.multipliers) < 1e-9
     assert got.residual < decoupling.RESIDUAL_TOL
+
+
+def test_block_error_estimate_and_accepted_exponents_against_solve_ivp():
+    # a widened cluster's block: two conjugate pairs at +-20/rev about centre 0 with
+    # the smooth periodic coupling of periodic_block. The accepted maps' error
+    # estimate (change / 63, sixth order) against the true error of the finer maps
+    # from DOP853 at rtol 1e-13 (interval maps Phi_k+1 Phi_k^-1 from its grid
+    # values): within a factor 2 in the asymptotic regime (measured 1.1 at 4 and 8
+    # sub-steps, 1.7 at 2 and 4); the exponents _block_modes accepts (48 sub-steps,
+    # Richardson-extrapolated maps) give DOP853's multipliers to 1e-10 of the
+    # largest (measured 9e-12: DOP853's own error about 1e-13 of |Phi| ~ 1, the
+    # multipliers ~4e-3)
+    from scipy.integrate import solve_ivp
+
+    d = periodic_block(3, conjugate=True)
+    d[0] += np.diag([1.4 + 20j, 1.4 - 20j, 1.4 + 9j, 1.4 - 9j])  # multipliers O(1)
+    M, m, _ = d.shape
+    q = np.fft.fftfreq(M, 1.0 / M)
+
+    def rhs(t, y):
+        a = np.tensordot(np.exp(1j * q * t), d, axes=(0, 0))
+        return (a @ y.reshape(m, m)).reshape(-1)
+
+    grid = 2 * np.pi * np.arange(M + 1) / M
+    sol = solve_ivp(rhs, (0, 2 * np.pi), np.eye(m, dtype=complex).reshape(-1),
+                    method="DOP853", rtol=1e-13, atol=1e-14, t_eval=grid)
+    phi = sol.y.T.reshape(M + 1, m, m)
+    want_maps = phi[1:] @ np.linalg.inv(phi[:-1])
+    coarse, fine = (decoupling._block_maps(d, per) for per in (4, 8))  # h |D| ~ 0.05
+    estimate = np.abs(fine - coarse).max() / 63.0
+    true = np.abs(fine - want_maps).max()
+    assert 0.5 < estimate / true < 2.0
+    exponents, _, _ = decoupling._block_modes(d, 0, np.array([1, 0, 3, 2]))
+    want = np.linalg.eigvals(phi[-1])
+    error = matched_multiplier_error(np.exp(2 * np.pi * exponents), want)
+    assert error < 1e-10 * np.abs(want).max()

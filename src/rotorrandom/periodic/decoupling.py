@@ -24,16 +24,24 @@ where S solves the periodic Riccati-type equation (the off-block part of
 
 harmonic by harmonic ``S_q,ij = R_q,ij / (i q - lambda_i + lambda_j)`` for (i, j) in
 different clusters, iterated to a fixed point on the decoupling's own grid of
-``4 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
+``2 (2K + 1)`` azimuths (FFT; doubled until S and D are resolved, then interpolated
 to the grid asked for). A column of S moves with its own cluster's columns alone,
 so each group of columns is frozen once it has converged (the fast modes' columns
 in 4-6 passes, the mid modes' in about 25 on the blade at mu = 0.3, where it
-contracts by about 0.3 a pass). Where it diverges or stalls (a resonance beyond the
-first-order test) the pair that grows names two clusters, which are joined and
-widened to :data:`_WIDENING` times their frequency half-span, and it starts again,
-at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics couple
-the low modes of the blade up to about 60/rev (a cluster of 27 modes at 20
-elements, 41 at 40) (the block decoupling of periodic systems; Bittanti &
+contracts by about 0.3 a pass). Where a group of columns diverges or stalls (a
+resonance beyond the first-order test; tested per group, the groups being
+independent iterations) the pair that grows names two clusters, which are joined
+and widened to :data:`_WIDENING` times their frequency half-span, and it starts
+again, at most :data:`_MAX_MERGES` times: at mu = 0.8 the reverse-flow harmonics
+couple the low modes of the blade up to about 60/rev at 20 elements (a cluster of
+27 modes), beyond 120/rev at 40 (35 modes, after 5 merges). The next attempt keeps
+the columns that had converged in clusters the merge left alone (their equations
+are unchanged), goes on with the other columns of those clusters from where they
+were, and starts the merged clusters' columns from zero: on the blade at mu =
+0.8 a failed attempt then takes 4 passes instead of 5-14 (the fixed point in all
+6 attempts at 40 elements 7.7 -> 2.1 s, with the coarser starting grid of
+:data:`_GRID_FACTOR`); a finer grid starts from the coarser
+grid's S, interpolated (the block decoupling of periodic systems; Bittanti &
 Colaneri 2009, *Periodic Systems*, ch. 1.2 for the Floquet-Lyapunov transformation;
 the same construction as the Lyapunov-Perron / averaging transformation of a fast
 oscillator, e.g. Sanders, Verhulst & Murdock 2007, *Averaging Methods in Nonlinear
@@ -59,9 +67,10 @@ psi_j|``; otherwise :class:`DecouplingError` is raised and
 from __future__ import annotations
 
 import math
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
+import scipy.fft
 import scipy.sparse
 import scipy.sparse.csgraph
 
@@ -93,13 +102,19 @@ _GROWTH = 8.0
 _SLOW_RATE = 0.7
 #: Largest number of cluster merges after a divergence: the packaged blade at mu = 0.3
 #: needs none; at mu = 0.8 the low modes couple up to about 60/rev through the
-#: reverse-flow harmonics, reached in 4 widenings at 20 elements (3 failed attempts,
-#: 0.3-1 s each, against 5 s (20 elements) to 60 s (40) for the Magnus monodromy).
+#: reverse-flow harmonics, reached in 5 widenings at 40 elements (5 failed attempts,
+#: 0.15-0.3 s each on 256 azimuths once they carry the previous one's columns,
+#: against 60 s for the Magnus monodromy).
 _MAX_MERGES = 8
 #: A diverging pair's cluster is widened to this many times its frequency half-span.
 _WIDENING = 1.5
-#: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved).
-_GRID_FACTOR = 4
+#: Azimuths of the decoupling grid per harmonic of A (at least; doubled until resolved,
+#: each finer grid starting from the coarser S interpolated, which converges there in
+#: 1-2 passes). 2 rather than 4: the merges are found at half the cost of a pass (on
+#: the blade at mu = 0.8 the same pairs but the last, at 40 elements a 35-mode cluster
+#: resolved at 1024 azimuths instead of a 41-mode one at 512; decoupled_factors
+#: 7.0 -> 6.4 s at 40 elements, 1.8 -> 1.4 s at 20, 1.2 -> 0.9 s at mu = 0.3).
+_GRID_FACTOR = 2
 #: Largest grid of the decoupling: beyond it (coefficients with slowly decaying
 #: harmonics, e.g. reverse flow at mu = 0.8) the Magnus monodromy is cheaper.
 MAX_SAMPLES = 1024
@@ -108,14 +123,27 @@ MAX_SAMPLES = 1024
 EIGENVECTOR_COND_LIMIT = 1e6
 #: Relative residual of the Floquet equation that accepts the factorisation.
 RESIDUAL_TOL = 1e-9
-#: Relative energy of S's and the blocks' series above M/4 that counts as resolved.
-_TAIL = 1e-26
-#: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this.
-_STEP_NORM = 0.25
-#: Largest change of a block's interval maps between sub-step counts h and h/2 that is
-#: accepted (the step is sixth order: the Richardson-extrapolated maps are then about
-#: 64x closer).
-BLOCK_RTOL = 1e-12
+#: Relative energy of S's and the blocks' series above M/4 that counts as resolved
+#: (amplitudes about 3e-13; the periodic modes' own test in floquet_factor is 1e-20).
+#: 1e-25 rather than 1e-26: on the blade at mu = 0.8, 40 elements, S on 512 azimuths
+#: has 2.3e-26 above harmonic 128 (3e-29 above 256, from 1024 azimuths), and the RMS
+#: from it equals that from S on 1024 azimuths to 1e-14, at 1 s less.
+_TAIL = 1e-25
+#: Starting Magnus sub-step of a cluster block: h |D_c - i w_c| <= this (the sixth-order
+#: step's error estimate is still asymptotic there: on the blocks of the blade at
+#: mu = 0.8 (35 modes at 40 elements, 27 at 20) the estimate below is within 2 % of
+#: the true error at h |D| = 0.75, 1.5 sub-steps of 2 per interval; the Magnus
+#: series converges for h |D| < pi).
+_STEP_NORM = 0.75
+#: Largest estimated error of a block's interval maps at the finer of two sub-step
+#: counts h, h/2 (their change / 63, the step being sixth order) that is accepted; the
+#: Richardson-extrapolated maps are used. On the blade at mu = 0.8 (a 35-mode block at
+#: 40 elements, 27 at 20), against maps at 24 and 48 sub-steps extrapolated: the
+#: estimate at 2 and 4 sub-steps per interval is 4.7e-12 (8e-13 at 20 elements), the
+#: extrapolated maps 9e-14 off (1e-14, the rounding floor); the previous test
+#: (change <= 1e-12, accepted at 12 and 24 sub-steps) cost 7x the steps for the
+#: same RMS to 5e-13.
+BLOCK_RTOL = 1e-11
 #: Largest number of sub-steps per grid interval of a block.
 _MAX_PER = 256
 
@@ -124,12 +152,32 @@ class DecouplingError(ConvergenceError):
     """The slow-fast decoupling does not converge or is not resolved."""
 
 
+class _Carried(NamedTuple):
+    """The columns of S an attempt leaves for the next one (a merge, or a finer grid).
+
+    Parameters
+    ----------
+    s : ndarray (M, n, n_kept), complex
+        The kept columns of S (one of each conjugate pair) at the last pass, or
+        interpolated to a finer grid.
+    converged : ndarray (n_kept,) of bool
+        Columns whose group had converged (below :data:`FIXED_POINT_TOL`) on this grid.
+    clusters : list of ndarray
+        The clusters of the attempt.
+    """
+
+    s: np.ndarray
+    converged: np.ndarray
+    clusters: list
+
+
 class _ResonanceError(Exception):
     """The fixed point diverges through the coupling of modes i and j."""
 
-    def __init__(self, i: int, j: int) -> None:
+    def __init__(self, i: int, j: int, carried: _Carried | None = None) -> None:
         super().__init__(i, j)
         self.pair = (i, j)
+        self.carried = carried
 
 
 class DecoupledFactors(NamedTuple):
@@ -243,12 +291,14 @@ def _join_band(
 
 def _block_diagonal(
     lam: np.ndarray, f_coeffs: np.ndarray, clusters: list[np.ndarray], M: int,
-    partner: np.ndarray,
+    partner: np.ndarray, carried: _Carried | None = None, grids: dict | None = None,
 ) -> tuple[int, np.ndarray, _Blocks, int]:
     """S(t) and the block-diagonal D(t) on a grid of M azimuths, M doubled until resolved.
 
     ``D = Lambda + [F (I + S)]_bd`` is formed on the diagonal blocks alone (a row of
-    F times a column of S per diagonal entry), not as the full product.
+    F times a column of S per diagonal entry), not as the full product. ``carried``:
+    the columns a failed attempt on the same grid left (:func:`_fixed_point`);
+    ``grids``: F on each grid and the harmonic divisions, kept across attempts.
     """
     K, n = f_coeffs.shape[0] // 2, lam.size
     label = np.empty(n, dtype=int)
@@ -257,23 +307,30 @@ def _block_diagonal(
     off = label[:, None] != label[None, :]
     ks = np.arange(-K, K + 1)
     kept = np.arange(n) <= partner  # S's other columns are conjugates: the same tail
+    grids = {} if grids is None else grids
     while True:
-        f_fft = np.zeros((M, n, n), dtype=complex)
-        f_fft[ks % M] = f_coeffs
-        f_t = _samples(f_fft)
-        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner)
-        diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
-        diagonal += np.einsum("tii->ti", f_t)
-        blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
-                  + np.diag(lam[c]) for c in clusters if c.size > 1]
-        d = _Blocks(diagonal, blocks)
-        tail = max([_tail(_series(s_t[:, :, kept])), _tail(_series(diagonal))]
-                   + [_tail(_series(block)) for block in blocks])
-        if tail <= _TAIL:
-            return M, s_t, d, passes
+        if M not in grids:
+            f_fft = np.zeros((M, n, n), dtype=complex)
+            f_fft[ks % M] = f_coeffs
+            grids[M] = (_samples(f_fft), _inverse_divisors(lam, np.flatnonzero(kept), M))
+        f_t, inverse = grids[M]
+        s_t, passes = _fixed_point(lam, f_t, off, clusters, partner, carried, inverse)
+        if _tail(_series(s_t[:, :, kept])) <= _TAIL:  # then D, formed only here
+            diagonal = lam + np.einsum("tij,tji->ti", f_t, s_t)
+            diagonal += np.einsum("tii->ti", f_t)
+            blocks = [f_t[:, c[:, None], c[None, :]] + f_t[:, c, :] @ s_t[:, :, c]
+                      + np.diag(lam[c]) for c in clusters if c.size > 1]
+            tail = max([_tail(_series(diagonal))]
+                       + [_tail(_series(block)) for block in blocks])
+            if tail <= _TAIL:
+                return M, s_t, _Blocks(diagonal, blocks), passes
         if 2 * M > MAX_SAMPLES:
             raise DecouplingError(f"the decoupling is not resolved by {M} azimuths")
         M *= 2
+        # the fixed point on the finer grid starts from S interpolated to it
+        index = np.flatnonzero(kept)
+        carried = _Carried(_interpolated(s_t[:, :, index], M),
+                           np.zeros(index.size, dtype=bool), clusters)
 
 
 def _conjugates(lam: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -299,7 +356,7 @@ def _conjugates(lam: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def _series(values: np.ndarray) -> np.ndarray:
     """Fourier coefficients (FFT order) of samples on the uniform grid, axis 0."""
-    return np.fft.fft(values, axis=0) / values.shape[0]
+    return scipy.fft.fft(values, axis=0) / values.shape[0]
 
 
 def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
@@ -307,7 +364,7 @@ def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
 
     Trigonometric interpolation: the Fourier coefficients padded with zeros above
     the coarse grid's Nyquist harmonic, whose own coefficient is split between +-M/2
-    (exact for a series whose energy there is below the tail test's 1e-26).
+    (exact for a series whose energy there is below the tail test's 1e-25).
     """
     M = values.shape[0]
     coeffs = _series(values)
@@ -320,7 +377,7 @@ def _interpolated(values: np.ndarray, samples: int) -> np.ndarray:
 
 
 def _samples(coeffs: np.ndarray) -> np.ndarray:
-    return np.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
+    return scipy.fft.ifft(coeffs, axis=0) * coeffs.shape[0]
 
 
 def _tail(coeffs: np.ndarray) -> float:
@@ -355,9 +412,61 @@ def _column_groups(
     return np.array([root(k) for k in range(count)])
 
 
+def _reusable(carried: _Carried | None, clusters: list[np.ndarray], kept: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Which kept columns a failed attempt's values serve: as they are, and as a start.
+
+    Column j's equation (:func:`_fixed_point`) holds F, Lambda and the columns of
+    S in its own cluster alone, masked to the rows outside that cluster: where
+    the cluster is the same set of modes as in the failed attempt, so is the
+    equation and so its fixed point. A column that had converged there is
+    converged here (on the same grid); one that had not goes on from where it
+    was (the same iteration). The columns of the merged clusters start from zero:
+    started from the diverged attempt's values, the new cluster of 27 modes of the
+    blade at mu = 0.8, 20 elements, is taken for diverging too (a growing
+    component that passes from zero do not reach in their 10 passes) and is
+    widened twice more, to 35 modes.
+
+    Returns
+    -------
+    converged, same : ndarray (n_kept,) of bool
+    """
+    same = np.zeros(kept.size, dtype=bool)
+    if carried is None:
+        return same, same
+    before = {frozenset(c.tolist()) for c in carried.clusters}
+    for c in clusters:
+        if frozenset(c.tolist()) in before:
+            same[np.isin(kept, c)] = True
+    return same & carried.converged, same
+
+
+def _all_columns(s: np.ndarray, partner: np.ndarray) -> np.ndarray:
+    """S (M, n, n) from its kept columns (one of each conjugate pair, real modes):
+    ``S_{:,j'} = conj(P S_{:,j})``, P the row permutation ``partner``."""
+    M, n, _ = s.shape
+    kept = np.flatnonzero(np.arange(n) <= partner)
+    col = np.full(n, -1)
+    col[kept] = np.arange(kept.size)
+    full = np.empty((M, n, n), dtype=complex)
+    full[:, :, kept] = s
+    rest = np.flatnonzero(col < 0)
+    full[:, :, rest] = np.conj(s[:, partner[:, None], col[partner[rest]][None, :]])
+    return full
+
+
+def _inverse_divisors(lam: np.ndarray, kept: np.ndarray, M: int) -> np.ndarray:
+    """``1 / (i q - lambda_i + lambda_j)`` (M, n, kept columns), zero at resonances."""
+    q = np.fft.fftfreq(M, 1.0 / M)
+    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
+    live = np.abs(divisor) >= _RESONANT
+    return np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
+
+
 def _fixed_point(
     lam: np.ndarray, f_t: np.ndarray, off: np.ndarray, clusters: list[np.ndarray],
-    partner: np.ndarray,
+    partner: np.ndarray, carried: _Carried | None = None,
+    inverse: np.ndarray | None = None,
 ) -> tuple[np.ndarray, int]:
     """The decoupling S(t) on the grid, by fixed-point passes in the harmonic domain.
 
@@ -373,48 +482,76 @@ def _fixed_point(
     independent block): on the blade the fast modes' columns converge in 4-6
     passes, the mid modes' (near-resonant with the low cluster at harmonics 8-11)
     in 25, and a pass costs the columns still moving (35-50 % of the work of
-    iterating all columns to the last pass).
+    iterating all columns to the last pass). A failed attempt (a divergence,
+    :class:`_ResonanceError`) carries its columns to the next one, which keeps
+    those converged in clusters the merge left as they were (:func:`_reusable`;
+    on the blade at mu = 0.8 the fast modes' columns, iterated once instead of in
+    each of the 5 attempts).
     """
     M, n = f_t.shape[:2]
     kept = np.flatnonzero(np.arange(n) <= partner)  # one mode of each pair, real modes
     col = np.full(n, -1)
     col[kept] = np.arange(kept.size)
-    q = np.fft.fftfreq(M, 1.0 / M)
-    divisor = 1j * q[:, None, None] - (lam[:, None] - lam[None, kept])[None]
+    if inverse is None:
+        inverse = _inverse_divisors(lam, kept, M)
     # zero on the clusters' diagonal blocks: the division also takes the off-block part
-    live = off[:, kept][None] & (np.abs(divisor) >= _RESONANT)
-    inv = np.where(live, 1.0 / np.where(live, divisor, 1.0), 0.0)
+    inv = (inverse, off[:, kept])
     blocks = [c for c in clusters if c.size > 1]
     group = _column_groups(clusters, col, partner, kept.size)
     s = np.zeros((M, n, kept.size), dtype=complex)
-    active = np.arange(kept.size)
+    if carried is not None and carried.s.shape[0] != M:
+        carried = None
+    reuse, same = _reusable(carried, clusters, kept)
+    # a group is frozen from the start only with all its columns reused
+    partial = np.zeros(kept.size, dtype=bool)
+    np.logical_or.at(partial, group, ~reuse)
+    reuse &= ~partial[group]
+    if carried is not None:
+        # the other columns of unchanged clusters go on from the carried ones
+        # (finite ones); those of the merged clusters start from zero
+        start = same & np.isfinite(carried.s).all(axis=(0, 1))
+        s[:, :, start] = carried.s[:, :, start]
+    active = np.flatnonzero(~reuse)
+    frozen_scale = max(1.0, float(np.abs(s).max()))
     work = _ActiveColumns(f_t, kept, col, partner, blocks, inv, s, active)
-    change = scale = best = last = np.inf
-    frozen_scale = 1.0
-    slow = 0
+    change = scale = np.inf
+    # each group's largest change: the best and last so far, and its slow passes
+    best = np.full(kept.size, np.inf)
+    last = np.full(kept.size, np.inf)
+    slow = np.zeros(kept.size, dtype=int)
     for passes in range(1, MAX_PASSES + 1):
         new, moved = work.step()
-        change = float(moved.max())
+        column = moved.max(axis=0)
+        change = float(column.max())
         scale = max(frozen_scale, float(np.abs(new).max()))
         done = np.ones(kept.size, dtype=bool)
-        done[active] = moved.max(axis=0) <= FIXED_POINT_TOL * scale
+        done[active] = column <= FIXED_POINT_TOL * scale
         moving = np.zeros(kept.size, dtype=bool)
         np.logical_or.at(moving, group, ~done)
         if not moving.any():
             s[:, :, active] = new
-            full = np.empty((M, n, n), dtype=complex)
-            full[:, :, kept] = s
-            rest = np.flatnonzero(col < 0)
-            full[:, :, rest] = np.conj(s[:, partner][:, :, col[partner[rest]]])
-            return full, passes
-        slow = slow + 1 if change > _SLOW_RATE * last else 0
-        best, last = min(best, change), change
-        if not np.isfinite(change) or change > _GROWTH * best or slow >= 3:
+            return _all_columns(s, partner), passes
+        # the divergence test per group (the groups are independent iterations: a
+        # slowly growing one is seen before it dominates the largest change)
+        mine = np.zeros(kept.size)
+        np.maximum.at(mine, group[active], np.where(np.isfinite(column), column, np.inf))
+        live = np.zeros(kept.size, dtype=bool)
+        live[group[active]] = True
+        live &= moving
+        slow = np.where(live & (mine > _SLOW_RATE * last), slow + 1, 0)
+        best = np.where(live, np.minimum(best, mine), best)
+        last = np.where(live, mine, last)
+        diverging = live & ((mine > _GROWTH * best) | (slow >= 3) | ~np.isfinite(mine))
+        if diverging.any():
             # a resonance the first-order test did not see (two modes meeting at a
-            # harmonic beyond K): the entry that grows most names the pair to join
-            i, j = np.unravel_index(np.argmax(np.where(np.isfinite(moved), moved, np.inf)),
-                                    moved.shape)
-            raise _ResonanceError(int(i), int(kept[active[j]]))
+            # harmonic beyond K): the entry that grows most in a diverging group
+            # names the pair to join
+            grown = np.where(diverging[group[active]][None, :], moved, -1.0)
+            i, j = np.unravel_index(np.argmax(np.where(np.isfinite(grown), grown, np.inf)),
+                                    grown.shape)
+            s[:, :, active] = new
+            raise _ResonanceError(int(i), int(kept[active[j]]),
+                                  _Carried(s, ~moving[group], clusters))
         still = moving[group]
         if still[active].all():
             work.s = new
@@ -438,33 +575,46 @@ class _ActiveColumns:
     """
 
     def __init__(self, f_t: np.ndarray, kept: np.ndarray, col: np.ndarray,
-                 partner: np.ndarray, blocks: list[np.ndarray], inv: np.ndarray,
-                 s: np.ndarray, active: np.ndarray) -> None:
+                 partner: np.ndarray, blocks: list[np.ndarray],
+                 inv: tuple[np.ndarray, np.ndarray], s: np.ndarray,
+                 active: np.ndarray) -> None:
         self.f_t = f_t
         self.f_a = f_t[:, :, kept[active]]
-        self.inv = inv[:, :, active]
+        inverse, off = inv  # the divisions, and the off-block mask of the kept columns
+        self.inv = inverse[:, :, active] * off[None, :, active]
         self.s = s[:, :, active]
         self.diagonal = (kept[active], np.arange(active.size))
         local = np.full(kept.size, -1)
         local[active] = np.arange(active.size)
         self.partner = partner
-        # per active block: (where each of its modes' columns is, conjugated or not;
-        # local columns of its kept modes)
+        # per active block: its modes that are kept columns and those that are the
+        # conjugates of kept ones (each with the local column it comes from), and
+        # the local columns of its kept modes
         self.blocks = []
         for c in blocks:
             mine = c[col[c] >= 0]
             if mine.size == 0 or local[col[mine[0]]] < 0:  # conjugate block, or frozen
                 continue
-            source = [(local[col[k]], False) if col[k] >= 0
-                      else (local[col[partner[k]]], True) for k in c]
-            self.blocks.append((c, source, local[col[mine]], np.flatnonzero(col[c] >= 0)))
+            conj = col[c] < 0
+            source = local[np.where(conj, col[partner[c]], col[c])]
+            self.blocks.append((c[~conj], source[~conj], c[conj], source[conj],
+                                local[col[mine]]))
 
-    def _columns(self, x: np.ndarray, source: list[tuple[int, bool]],
-                 rows: Any = slice(None)) -> np.ndarray:
-        """Columns of the full matrix from the active kept columns x (conjugates of kept)."""
-        out = [np.conj(x[:, self.partner, j][:, rows]) if conj else x[:, rows, j]
-               for j, conj in source]
-        return np.stack(out, axis=-1)
+    def _block_product(self, s: np.ndarray, g: np.ndarray,
+                       block: tuple[np.ndarray, ...]) -> np.ndarray:
+        """``S_{:,c} [F (I + S)]_{c,c}`` at the block's kept columns, from kept columns.
+
+        The block's columns of S that are conjugates of kept ones are
+        ``S_{:,k'} = conj(P S_{:,k})`` (P the row permutation ``partner``), so their
+        share of the product is ``P conj(S_{:,k} conj(Y))``: two products on the
+        kept columns instead of gathering the conjugate columns.
+        """
+        plain, plain_at, mirrored, mirrored_at, where = block
+        y = g[:, :, where]
+        out = s[:, :, plain_at] @ y[:, plain]
+        if mirrored.size:
+            out += np.conj(s[:, :, mirrored_at] @ np.conj(y[:, mirrored]))[:, self.partner]
+        return out
 
     def step(self) -> tuple[np.ndarray, np.ndarray]:
         """One pass: the new active columns of S and each entry's largest change."""
@@ -473,17 +623,17 @@ class _ActiveColumns:
         g += self.f_a  # F (I + S)
         d = g[:, self.diagonal[0], self.diagonal[1]]  # its diagonal at these columns
         products = [
-            (where, self._columns(s, source) @ self._columns(g, source, c)[:, :, mine]
-             - s[:, :, where] * d[:, None, where])
-            for c, source, where, mine in self.blocks
+            (block[-1], self._block_product(s, g, block) - s[:, :, block[-1]]
+             * d[:, None, block[-1]])
+            for block in self.blocks
         ]
         g -= s * d[:, None, :]  # less S times the diagonal blocks (their off part)
         for where, extra in products:
             g[:, :, where] -= extra
         # the division by i q - lambda_i + lambda_j (zero on the diagonal blocks)
-        new = np.fft.fft(g, axis=0)
+        new = scipy.fft.fft(g, axis=0)
         new *= self.inv
-        new = np.fft.ifft(new, axis=0)
+        new = scipy.fft.ifft(new, axis=0)
         moved = np.abs(new - s).max(axis=0)
         return new, moved
 
@@ -521,16 +671,16 @@ def _block_maps(shifted: np.ndarray, per: int, real: bool = False) -> np.ndarray
     if real:
         q = np.arange(M // 2 + 1)
         harmonics = shifted[: M // 2 + 1].copy()
-        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-26)
+        harmonics[M // 2] = 0.0  # the Nyquist term (below the tail test's 1e-25)
 
         def at(offset: float) -> np.ndarray:
             phase = np.exp(1j * q * offset)[:, None, None]
-            return np.fft.irfft(harmonics * phase, n=M, axis=0) * M
+            return scipy.fft.irfft(harmonics * phase, n=M, axis=0) * M
     else:
         q = np.fft.fftfreq(M, 1.0 / M)
 
         def at(offset: float) -> np.ndarray:
-            return np.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
+            return scipy.fft.ifft(shifted * np.exp(1j * q * offset)[:, None, None], axis=0) * M
 
     maps = np.broadcast_to(np.eye(m, dtype=float if real else complex), (M, m, m)).copy()
     for step in range(per):
@@ -569,8 +719,10 @@ def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
 
     ``d_coeffs`` are the block's Fourier coefficients (FFT order, M of them); the
     shifted block ``D_c - i centre I`` is stepped at ``h |.| <= _STEP_NORM`` at
-    first, the sub-steps doubled until the interval maps move by at most
-    :data:`BLOCK_RTOL`, then Richardson-extrapolated (the step is sixth order).
+    first, the sub-steps doubled until the finer maps' error estimated from the
+    change (sixth order: the change is 63 times the finer maps' error; Hairer,
+    Norsett & Wanner 1993, *Solving ODEs I*, ch. II.4, Richardson extrapolation) is
+    at most :data:`BLOCK_RTOL`, then Richardson-extrapolated.
     A cluster closed under conjugation (``partner``, local indices, -1 outside) with
     centre 0 is stepped in the real coordinates of :func:`_real_basis` (a quarter
     of the complex arithmetic) and its maps turned back.
@@ -593,13 +745,15 @@ def _block_modes(d_coeffs: np.ndarray, centre: int, partner: np.ndarray
     while True:
         fine = maps_at(2 * per)
         per *= 2
-        moved = float(np.abs(fine - coarse).max())
-        if moved <= BLOCK_RTOL or per >= _MAX_PER:
+        # the step is sixth order: the coarse maps' error is 64 times the fine maps',
+        # so the change between them is 63 times the fine maps' error
+        estimate = float(np.abs(fine - coarse).max()) / 63.0
+        if estimate <= BLOCK_RTOL or per >= _MAX_PER:
             break
         coarse = fine
-    if moved > BLOCK_RTOL:
+    if estimate > BLOCK_RTOL:
         raise DecouplingError(
-            f"a cluster block's Magnus maps move by {moved:.2g} at {per} sub-steps per "
+            f"a cluster block's Magnus maps are {estimate:.2g} off at {per} sub-steps per "
             "interval"
         )
     intervals = fine + (fine - coarse) / 63.0
@@ -647,13 +801,13 @@ def centred_periodic_modes(
     q = np.fft.fftfreq(M, 1.0 / M)
     for _ in range(8):
         modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-        energy = (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+        energy = (np.abs(scipy.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
         shift = np.round((q[:, None] * energy).sum(axis=0) / energy.sum(axis=0))
         if not np.any(shift):
             return exponents, modes, energy
         exponents = exponents + 1j * shift
     modes = running @ vec * np.exp(-np.outer(t, exponents))[:, None, :]
-    return exponents, modes, (np.abs(np.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
+    return exponents, modes, (np.abs(scipy.fft.fft(modes, axis=0)) ** 2).sum(axis=1)
 
 
 @one_blas_thread()
@@ -666,7 +820,7 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
         Fourier coefficients of A(t), harmonics -K..K (``PeriodicSystem.a``).
     samples : int
         Azimuths M of the grid of the result (a power of two). The fixed point runs
-        on its own grid of ``4 (2K + 1)`` azimuths rounded up to a power of two,
+        on its own grid of ``2 (2K + 1)`` azimuths rounded up to a power of two,
         doubled while the series of S or of the blocks are not resolved, and S and
         D are interpolated to ``samples`` when that is finer.
 
@@ -701,19 +855,25 @@ def decoupled_factors(a: np.ndarray, samples: int) -> DecoupledFactors:
     # the fixed point on its own grid (doubled until S and D are resolved), then
     # interpolated to the grid asked for
     M = 1 << (_GRID_FACTOR * (2 * K + 1) - 1).bit_length()
+    carried = None
+    grids: dict = {}
     for _ in range(_MAX_MERGES + 1):
         clusters = _components(joined, lam)
         try:
-            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner)
+            M, s_t, d_t, passes = _block_diagonal(lam, f_coeffs, clusters, M, partner,
+                                                  carried, grids)
             break
         except _ResonanceError as resonance:
             _join_band(joined, lam, clusters, resonance.pair, partner)
+            carried = resonance.carried
     else:
         raise DecouplingError(
             f"the slow-fast decoupling still diverges after {_MAX_MERGES} cluster merges"
         )
-    if samples > M:
-        s_t, M = _interpolated(s_t, samples), samples
+    if samples > M:  # S from its kept columns interpolated (the others are conjugates)
+        s_t = _all_columns(_interpolated(s_t[:, :, np.arange(n) <= partner], samples),
+                           partner)
+        M = samples
         d_t = _Blocks(_interpolated(d_t.diagonal, samples),
                       [_interpolated(block, samples) for block in d_t.blocks])
     # Psi = V (I + S) Y with Y block diagonal: each cluster's columns of V (I + S)
@@ -750,14 +910,14 @@ def _floquet_residual(a: np.ndarray, psi: np.ndarray, exponents: np.ndarray) -> 
     M = psi.shape[0]
     K = a.shape[0] // 2
     q = np.fft.fftfreq(M, 1.0 / M)
-    dpsi = np.fft.fft(psi, axis=0)
+    dpsi = scipy.fft.fft(psi, axis=0)
     dpsi *= (1j * q)[:, None, None]
-    dpsi = np.fft.ifft(dpsi, axis=0)
+    dpsi = scipy.fft.ifft(dpsi, axis=0)
     # A(t) is real: from its harmonics 0..K by a real inverse FFT, and times Psi as a
     # real matrix times Psi's real and imaginary parts side by side (a view)
     half = np.zeros((M // 2 + 1, *a.shape[1:]), dtype=complex)
     half[: K + 1] = a[K:]
-    a_t = np.fft.irfft(half, n=M, axis=0) * M
+    a_t = scipy.fft.irfft(half, n=M, axis=0) * M
     a_psi = (a_t @ np.ascontiguousarray(psi).view(np.float64)).view(complex)
     dpsi -= a_psi
     dpsi += psi * exponents[None, None, :]  # the residual
