@@ -42,6 +42,7 @@ import numpy as np
 import xarray as xr
 
 from rotorrandom.errors import ConvergenceError, InputError
+from rotorrandom.periodic.system import state_matrices
 from rotorrandom.periodic.time_varying import TimeVaryingSystem, check_times
 from rotorrandom.threads import one_blas_thread
 
@@ -156,7 +157,7 @@ def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: 
         ends = _step_grid(system, now, float(target), h)
         dts = np.diff(ends)
         stages = ends[:-1, None] + dts[:, None] * np.array([0.0, 0.5, 1.0])
-        a, b = system.state_matrices(stages.reshape(-1))
+        a, b = state_matrices(system, stages.reshape(-1))
         poly = rk4_step_polynomials(a.reshape(dts.size, 3, n, n), b.reshape(dts.size, 3, n),
                                     dts)
         # the steps' [T | r] at every frequency by one product per chunk of steps, laid
@@ -179,7 +180,7 @@ def _rk4(system: TimeVaryingSystem, w: np.ndarray, t0: float, t: np.ndarray, h: 
 def _frequency_response_states(system: TimeVaryingSystem, w: np.ndarray, t0: float,
                                t: np.ndarray) -> tuple[np.ndarray, float, float]:
     """G at the reporting times with its error estimate and the step used."""
-    a, _ = system.state_matrices(np.linspace(t0, t[-1], min(64 * t.size, 2048)))
+    a, _ = state_matrices(system, np.linspace(t0, t[-1], min(64 * t.size, 2048)))
     radius = float(np.abs(np.linalg.eigvals(a)).max())
     rate = max(float(np.abs(w).max()), radius, 1e-300)
     h = STEP_FACTOR / rate

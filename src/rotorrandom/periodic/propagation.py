@@ -48,6 +48,7 @@ import scipy.linalg
 
 from rotorrandom.errors import RotorRandomWarning
 from rotorrandom.periodic.expm import expm_batched, van_loan_expm
+from rotorrandom.periodic.system import state_matrices
 
 if TYPE_CHECKING:
     from rotorrandom.periodic.system import PeriodicSystem
@@ -134,7 +135,7 @@ def starting_substeps_per_rev(system: PeriodicSystem) -> int:
         A power of two in [512, 32768].
     """
     psi = 2 * np.pi * np.arange(SPECTRUM_AZIMUTHS) / SPECTRUM_AZIMUTHS
-    a, _ = system.state_matrices(psi)
+    a, _ = state_matrices(system, psi)
     rho = float(np.abs(np.linalg.eigvals(np.asarray(a).real)).max())
     count = max(MIN_SUBSTEPS_PER_REV, math.ceil(2 * np.pi * rho))
     count = 1 << (count - 1).bit_length()
@@ -301,8 +302,8 @@ def substep_maps(
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
     n = system.n_states
     shape = base.shape
-    a1, b1 = system.state_matrices(base + _NODES[0] * h[:, None])
-    a2, b2 = system.state_matrices(base + _NODES[1] * h[:, None])
+    a1, b1 = state_matrices(system, base + _NODES[0] * h[:, None])
+    a2, b2 = state_matrices(system, base + _NODES[1] * h[:, None])
     hh = h[:, None, None, None]
     a1 = a1.reshape(*shape, n, n)
     a2 = a2.reshape(*shape, n, n)
@@ -453,7 +454,7 @@ def _sixth_order_maps(system: Any, t_start: np.ndarray, t_stop: np.ndarray, subs
     base = t_start[:, None] + h[:, None] * np.arange(substeps)[None, :]
     n = system.n_states
     nodes = base[None] + np.asarray(GAUSS_NODES_6)[:, None, None] * h[None, :, None]
-    a_all, b_all = system.state_matrices(nodes)  # one evaluation for the three nodes
+    a_all, b_all = state_matrices(system, nodes)  # one evaluation for the three nodes
     a_all = a_all.reshape(3, *base.shape, n, n)
     b_all = b_all.reshape(3, *base.shape, n, -1)
     samples = list(zip(a_all, b_all, strict=True))

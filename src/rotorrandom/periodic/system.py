@@ -25,7 +25,7 @@ import scipy.linalg
 from rotorrandom.errors import InputError, RotorRandomWarning
 from rotorrandom.quantities import check_integer, check_number
 
-__all__ = ["PeriodicSystem", "Truncation", "as_periodic_system"]
+__all__ = ["PeriodicSystem", "Truncation", "as_periodic_system", "state_matrices"]
 
 #: Relative tolerance of the conjugate-symmetry check (real-valued matrices in time).
 _REAL_RTOL = 1e-10
@@ -670,6 +670,32 @@ class _SeriesFunctions:
         big[:, n:, n:] = af
         return (big, np.concatenate([b @ df, np.broadcast_to(bf, (t.size, *bf.shape))], axis=1),
                 np.concatenate([c, d @ cf], axis=2), d @ df)
+
+
+def state_matrices(system: Any, t: Any) -> tuple[np.ndarray, np.ndarray]:
+    """A(t) and B(t) of any system the integrators take, without its outputs where it can.
+
+    ``system.state_matrices(t)`` (:class:`PeriodicSystem`,
+    :class:`~rotorrandom.periodic.time_varying.TimeVaryingSystem`: C and D are not
+    evaluated), else the first two of ``system.matrices(t)`` (an object that offers
+    only that, e.g. a wrapper around a system).
+
+    Parameters
+    ----------
+    system : object
+        With ``state_matrices(t)`` or ``matrices(t) -> (A, B, ...)``.
+    t : array_like
+        Times or azimuths; flattened.
+
+    Returns
+    -------
+    A, B : ndarray
+    """
+    own = getattr(system, "state_matrices", None)
+    if own is not None:
+        return own(t)
+    a, b = tuple(system.matrices(t))[:2]
+    return a, b
 
 
 def as_periodic_system(obj: Any, name: str = "system") -> PeriodicSystem:

@@ -37,7 +37,7 @@ import xarray as xr
 from rotorrandom.errors import InputError
 from rotorrandom.periodic.lyapunov import covariance
 from rotorrandom.periodic.propagation import IntervalMaps, interval_maps
-from rotorrandom.periodic.system import PeriodicSystem
+from rotorrandom.periodic.system import PeriodicSystem, state_matrices
 from rotorrandom.quantities import check_integer
 from rotorrandom.threads import one_blas_thread
 
@@ -295,7 +295,7 @@ def step_maps(system: TimeVaryingSystem, times: Any, *, substeps: int = START_SU
     """
     t = check_times(times)
     substeps = check_integer("substeps", substeps, minimum=2)
-    a, _ = system.state_matrices(np.linspace(t[0], t[-1], min(16 * t.size, SPECTRUM_SAMPLES)))
+    a, _ = state_matrices(system, np.linspace(t[0], t[-1], min(16 * t.size, SPECTRUM_SAMPLES)))
     bound = float(np.abs(np.linalg.eigvals(a)).max())
     longest = float(np.diff(t).max())
     start = max(substeps, int(2 ** np.ceil(np.log2(max(START_STEP_FACTOR * longest * bound,
