@@ -10,6 +10,7 @@ fourth-order one; and the refinement's prediction of the sub-steps.
 from __future__ import annotations
 
 import itertools
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -159,19 +160,6 @@ def test_keeping_freed_memory_leaves_the_step_maps_unchanged(case):
         assert np.abs(x - y).max() <= 1e-15 * np.abs(x).max()
 
 
-class _OnlyMatrices:
-    """A wrapper offering ``matrices(t)`` alone, as user code may pass to the integrators."""
-
-    is_constant = False
-
-    def __init__(self, system) -> None:
-        self.system = system
-        self.n_states = system.n_states
-
-    def matrices(self, t):
-        return self.system.matrices(t)
-
-
 def test_the_maps_of_an_object_with_only_matrices_are_the_systems():
     """The integrators read A and B through ``state_matrices`` where a system has it
     (C is then not evaluated at their nodes) and from ``matrices`` otherwise: the same
@@ -180,6 +168,7 @@ def test_the_maps_of_an_object_with_only_matrices_are_the_systems():
     system = _system()
     t0, t1 = np.array([0.0, 0.4]), np.array([0.4, 0.9])
     own = substep_maps(system, t0, t1, 16, True, order=6)
-    wrapped = substep_maps(_OnlyMatrices(system), t0, t1, 16, True, order=6)
+    only = SimpleNamespace(matrices=system.matrices, n_states=N, is_constant=False)
+    wrapped = substep_maps(only, t0, t1, 16, True, order=6)
     for x, y in zip(own, wrapped, strict=True):
         np.testing.assert_allclose(y, x, rtol=0, atol=1e-14 * np.abs(x).max())
