@@ -293,3 +293,34 @@ def test_blade_matrices_against_a_per_time_construction(blade, reverse_flow):
         want_c[-1, :count] = phi[-1]
         for got, want in ((a[k], want_a), (b[k, :, 0], want_b), (c[k], want_c)):
             assert np.abs(got - want).max() <= 1e-10 * np.abs(want).max()
+
+
+@pytest.mark.parametrize("modes", [3, 4])
+def test_the_study_reads_both_ways_and_checks_them_against_all_modes(tmp_path, modes):
+    """The manoeuvre study on a 4-element blade through a 2 s slowing: with 3 modes the
+    two readings differ and both start errors are stored (mode acceleration the closer,
+    as measured in every case of blade/manoeuvre.py); with all 4 modes the readings are
+    the same to rounding (1e-7, as the all-modes test above), their start errors are
+    rounding, and the tie keeps mode acceleration (the choice must not follow the
+    rounding)."""
+    from rotorrandom.cases.base import resolve_case
+    from rotorrandom.studies.manoeuvre import manoeuvre_study
+
+    text = resolve_case("articulated").read_text().replace("elements = 20", "elements = 4")
+    text += ("\n[schedule]\ntime = [0.0, 2.0]\nrotor_speed = [23.1, 18.0]\n"
+             f"airspeed = [10.0, 10.0]\nrealizations = 0\nlocally_stationary_points = 2\n"
+             f"blade_modes = {modes}\n")
+    case = tmp_path / "tiny.toml"
+    case.write_text(text)
+    ds = manoeuvre_study(case)
+    error = ds["blade_modal_error"].values[:, 1:]  # the hinge carries no moment
+    assert ds.attrs["blade_outputs"] == "mode acceleration"
+    assert list(ds["reading"].values) == ["mode acceleration", "galerkin"]
+    one, other = ds["moment_variance"].values, ds["moment_variance_other"].values
+    if modes == 4:
+        np.testing.assert_allclose(one, other, rtol=1e-7)
+        assert np.abs(error).max() < 1e-7
+    else:
+        assert np.abs(one - other).max() > 1e-4 * one.max()
+        assert ds.attrs["blade_modal_rms_error"] < ds.attrs["blade_modal_rms_error_other"]
+        assert np.all(np.isfinite(error))

@@ -126,8 +126,8 @@ def _add_blade(ds: xr.Dataset, model, schedule, gust, plan, times: np.ndarray) -
     Each reading is checked at the start against the model with all modes, frozen
     there (its periodic covariance at :data:`START_CHECK_POINTS` instants over the
     revolution, the variances averaged), and the closer (the smaller RMS of the
-    relative RMS errors over the joints that carry a moment) is ``moment_variance``:
-    which one wins depends on the gust's bandwidth (blade/manoeuvre.py). Both
+    relative RMS errors over the joints that carry a moment; Galerkin only when its
+    error is below :data:`_CLEARLY_CLOSER` times the other's) is ``moment_variance``. Both
     readings' start errors are stored (``blade_modal_error``) and the other reading's
     history as ``moment_variance_other``.
     """
@@ -162,8 +162,12 @@ def _add_blade(ds: xr.Dataset, model, schedule, gust, plan, times: np.ndarray) -
         got = _mean_variance(reading, instants, steady)[:-1]
         error[name] = np.sqrt(got[carrying] / reference[carrying]) - 1
     score = {name: float(np.sqrt(np.mean(e**2))) for name, e in error.items()}
-    chosen = min(score, key=score.get)
-    other = next(name for name in readings if name != chosen)
+    # mode acceleration unless Galerkin is clearly closer: with all modes kept the two
+    # are equal to rounding, and the choice must not follow the rounding of a tie
+    clearly = (modes < model.elements
+               and score["galerkin"] < _CLEARLY_CLOSER * score["mode acceleration"])
+    chosen, other = (("galerkin", "mode acceleration") if clearly
+                     else ("mode acceleration", "galerkin"))
     ds.coords["joint"] = ("joint", np.asarray(model.joint_positions, dtype=float),
                           {"units": "m", "long_name": "joint radius"})
     label = f"blade in {modes} modes, {chosen} outputs"
@@ -195,6 +199,10 @@ def _mean_variance(system, instants: np.ndarray, states: np.ndarray) -> np.ndarr
     return np.einsum("tpi,tij,tpj->p", c, states, c) / instants.size
 
 
+#: The Galerkin reading is headlined only when its start error is below this fraction
+#: of mode acceleration's (mode acceleration was the closer in every case measured,
+#: blade/manoeuvre.py; a tie, e.g. all modes kept, keeps it).
+_CLEARLY_CLOSER = 0.5
 #: Instants over the start's revolution at which the blade's modal check compares the
 #: N-mode readings with all modes (the output variance averaged over them).
 START_CHECK_POINTS = 8
