@@ -153,8 +153,8 @@ class FloquetFactors(NamedTuple):
         ``lambda_j`` with the branch that centres column j of Psi on harmonic 0.
     multipliers : ndarray (n,), complex
         Eigenvalues ``mu_j = exp(2 pi lambda_j)`` of the monodromy.
-    psi, psi_inv : ndarray (M, n, n), complex
-        ``Psi(t_k)`` and its inverse at ``t_k = 2 pi k / M``.
+    psi : ndarray (M, n, n), complex
+        ``Psi(t_k)`` at ``t_k = 2 pi k / M`` (its inverse: :attr:`psi_inv`).
     samples : int
         M.
     condition : float
@@ -168,11 +168,17 @@ class FloquetFactors(NamedTuple):
     exponents: np.ndarray
     multipliers: np.ndarray
     psi: np.ndarray
-    psi_inv: np.ndarray
     samples: int
     condition: float
     residual: float
     substeps: int
+
+    @property
+    def psi_inv(self) -> np.ndarray:
+        """``Psi(t_k)^-1`` (M, n, n), formed on each access (the package itself solves
+        with Psi where it needs ``Psi^-1 B``: one LU per azimuth, a third of the
+        inverse's cost)."""
+        return np.linalg.inv(self.psi)
 
 
 def _start_samples(system: Any) -> int:
@@ -236,8 +242,8 @@ def _decoupled(system: Any, M: int) -> FloquetFactors:
     if not np.isfinite(condition) or condition > COND_LIMIT:
         raise DecouplingError(f"eigenvector condition number {condition:.3g} > {COND_LIMIT:g}")
     return FloquetFactors(
-        d.exponents, np.exp(2 * np.pi * d.exponents), d.psi, np.linalg.inv(d.psi),
-        d.samples, condition, d.residual, d.substeps,
+        d.exponents, np.exp(2 * np.pi * d.exponents), d.psi, d.samples, condition,
+        d.residual, d.substeps,
     )
 
 
@@ -284,10 +290,7 @@ def _magnus_factors(system: Any, M: int, total: int) -> FloquetFactors:
                 f"{tail:.2g} above harmonic {M // 4})"
             )
         return _magnus_factors(system, 2 * M, total)
-    return FloquetFactors(
-        exponents, mult, psi, np.linalg.inv(psi), M, condition, residual,
-        maps.substeps * M,
-    )
+    return FloquetFactors(exponents, mult, psi, M, condition, residual, maps.substeps * M)
 
 
 def branch_from_mean(system: Any, vec: np.ndarray, exponents: np.ndarray) -> np.ndarray:
@@ -399,7 +402,7 @@ def modal_coefficients(system: Any, tol: float = MODAL_TOL) -> ModalCoefficients
             M = factors.samples
             t = 2 * np.pi * np.arange(M) / M
             _, b_t, c_t, _ = system.matrices(t)
-            b_t = factors.psi_inv @ b_t
+            b_t = np.linalg.solve(factors.psi, b_t)  # Psi^-1 B: one LU per azimuth
             c_t = c_t @ factors.psi
             b_spec = np.fft.fft(b_t, axis=0) / M
             c_spec = np.fft.fft(c_t, axis=0) / M
