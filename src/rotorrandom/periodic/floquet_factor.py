@@ -434,6 +434,7 @@ def _resolvent(omega: np.ndarray, exponents: np.ndarray, L: int) -> np.ndarray:
     return 1.0 / (shifted[:, :, None] - exponents[None, None, :])
 
 
+@one_blas_thread()  # per-frequency products of tens of rows: see threads.py
 def side_band_rows(
     system: Any, omega: np.ndarray, tol: float = MODAL_TOL, *, fft: bool = True
 ) -> tuple[np.ndarray, int]:
