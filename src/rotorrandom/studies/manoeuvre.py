@@ -134,33 +134,33 @@ def _add_blade(ds: xr.Dataset, model, schedule, gust, plan, times: np.ndarray) -
     held = schedule.frozen_at(schedule.start)
     period = float(held.time[1] - held.time[0])
     flow, modes = plan.reverse_flow, int(plan.blade_modes)
+    ways = (("galerkin", False), ("mode acceleration", True))
     readings = {name: blade_manoeuvre_system(model, schedule, gust, modes=modes,
                                              reverse_flow=flow, mode_acceleration=acc)
-                for name, acc in (("galerkin", False), ("mode acceleration", True))}
-    start = periodic_covariances(
-        blade_manoeuvre_system(model, held, gust, modes=modes, reverse_flow=flow),
-        schedule.start, period, START_CHECK_POINTS)
-    steady, start = start, start[0]
-    state = propagate_covariance(readings["galerkin"], start, times)["state_covariance"].values
+                for name, acc in ways}
+    at_start = {name: blade_manoeuvre_system(model, held, gust, modes=modes,
+                                             reverse_flow=flow, mode_acceleration=acc)
+                for name, acc in ways}  # the same A, B: one steady covariance serves both
+    steady = periodic_covariances(at_start["galerkin"], schedule.start, period,
+                                  START_CHECK_POINTS)
+    state = propagate_covariance(readings["galerkin"], steady[0], times)[
+        "state_covariance"].values
     variance = {name: np.einsum("tpi,tij,tpj->tp", c, state, c)
                 for name, c in ((k, system.matrices(times)[2]) for k, system in readings.items())}
     # the check at the start: both readings of the steady response there, averaged over
-    # the revolution, against all modes
+    # the revolution, against all modes (with all modes kept, the model itself)
     instants = schedule.start + period * np.arange(START_CHECK_POINTS) / START_CHECK_POINTS
     if modes < model.elements:
         full = blade_manoeuvre_system(model, held, gust, modes=model.elements,
                                       reverse_flow=flow)
         reference = _mean_variance(full, instants, periodic_covariances(
             full, schedule.start, period, START_CHECK_POINTS))[:-1]
-    else:  # all modes kept: the two readings are the same (blade/manoeuvre.py)
-        reference = _mean_variance(readings["galerkin"], instants, steady)[:-1]
+    else:
+        reference = _mean_variance(at_start["galerkin"], instants, steady)[:-1]
     carrying = reference > 1e-6 * reference.max()  # a hinge's zero moment left out
-    error = {}
-    for name, acc in (("galerkin", False), ("mode acceleration", True)):
-        reading = blade_manoeuvre_system(model, held, gust, modes=modes, reverse_flow=flow,
-                                         mode_acceleration=acc)
-        got = _mean_variance(reading, instants, steady)[:-1]
-        error[name] = np.sqrt(got[carrying] / reference[carrying]) - 1
+    error = {name: np.sqrt(_mean_variance(system, instants, steady)[:-1][carrying]
+                           / reference[carrying]) - 1
+             for name, system in at_start.items()}
     score = {name: float(np.sqrt(np.mean(e**2))) for name, e in error.items()}
     # mode acceleration unless Galerkin is clearly closer: with all modes kept the two
     # are equal to rounding, and the choice must not follow the rounding of a tie
@@ -178,15 +178,11 @@ def _add_blade(ds: xr.Dataset, model, schedule, gust, plan, times: np.ndarray) -
         ("time", "joint"), variance[other][:, :-1],
         {"units": "N2 m2", "long_name": f"the same, {other} outputs (the other reading)"})
     ds["tip_deflection_variance"] = (("time",), variance[chosen][:, -1], {"units": "m2"})
-    joint_error = np.full(carrying.size, np.nan)
     ds.coords["reading"] = ("reading", [chosen, other])
-    rows = []
-    for name in (chosen, other):
-        row = joint_error.copy()
-        row[carrying] = error[name]
-        rows.append(row)
+    joint_error = np.full((2, carrying.size), np.nan)
+    joint_error[0, carrying], joint_error[1, carrying] = error[chosen], error[other]
     ds["blade_modal_error"] = (
-        ("reading", "joint"), np.array(rows),
+        ("reading", "joint"), joint_error,
         {"units": "1", "long_name": f"RMS joint moment at the start, {modes} modes over all "
          f"{model.elements}, minus 1 (NaN: no moment)"})
     ds.attrs.update(blade_outputs=chosen, blade_modal_rms_error=score[chosen],
