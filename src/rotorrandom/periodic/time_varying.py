@@ -370,8 +370,10 @@ def periodic_covariances(system: TimeVaryingSystem, start: float, period: float,
     scale = float(period) / (2 * np.pi)
 
     def in_azimuth(psi: np.ndarray):
-        a, b, c, _ = system.matrices(float(start) + scale * np.asarray(psi, dtype=float))
-        return a * scale, b * np.sqrt(scale), c
+        a, b = state_matrices(system, float(start) + scale * np.asarray(psi, dtype=float))
+        # only the state covariance is returned: C is not evaluated at the integrator's
+        # nodes (one zero output row stands for it)
+        return a * scale, b * np.sqrt(scale), np.zeros((a.shape[0], 1, a.shape[-1]))
 
     kinks = (system.breakpoints(float(start), float(start) + float(period)) - float(start)) / scale
     periodic = PeriodicSystem.from_functions(in_azimuth, tolerance=tolerance, kinks=kinks)
