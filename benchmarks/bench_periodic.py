@@ -4,9 +4,10 @@
     S_u = 0.5^2 / (0.5^2 + w^2)  (first-order shaping filter appended by ``series``).
 
 Timed, each on a freshly built system (no cached maps), best of 3:
-- exact time-averaged PSD on 4096 frequencies (automatic truncation), against a
-  per-frequency Python loop of the same harmonic-balance solves at the same N and
-  against the batched ``numpy.linalg.solve`` route;
+- exact time-averaged PSD on 4096 frequencies: the default route (the Floquet
+  factorisation's pole-residue form) and the Hill route (automatic truncation N,
+  then at that N fixed, and its batched ``numpy.linalg.solve`` fallback), against a
+  per-frequency Python loop of the same harmonic-balance solves at the same N;
 - exact mean variance (periodic Lyapunov), against integrating the Lyapunov ODE
   with ``solve_ivp`` over 10 revolutions until the transient has decayed;
 - monodromy, against ``solve_ivp`` (DOP853, rtol 1e-12);
@@ -92,19 +93,26 @@ def ivp_monodromy(system: PeriodicSystem) -> np.ndarray:
 
 def main() -> None:
     omega = np.linspace(-5, 5, 4096)
-    t_psd, psd = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega),
-                         label="harmonic_psd, 4096 frequencies, auto N")
+    t_default, default = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega),
+                                 label="harmonic_psd, 4096 frequencies, default route")
+    t_psd, psd = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega,
+                                              method="hill"),
+                         label="harmonic_psd, 4096 frequencies, Hill route, auto N")
     N = psd.attrs["harmonics"]
-    print(f"exact PSD, 4096 frequencies (auto N -> {N}, change {psd.attrs['harmonic_change']:.1e})")
-    print(f"  rotorrandom harmonic_psd           {t_psd * 1e3:9.1f} ms")
-    t_fixed, _ = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N),
-                         label="harmonic_psd, 4096 frequencies, fixed N")
+    print(f"exact PSD, 4096 frequencies (Hill: auto N -> {N}, change "
+          f"{psd.attrs['harmonic_change']:.1e})")
+    print(f"  harmonic_psd default ({default.attrs['route']}, "
+          f"{default.attrs.get('floquet_form', '')}) {t_default * 1e3:9.1f} ms")
+    print(f"  harmonic_psd Hill route            {t_psd * 1e3:9.1f} ms")
+    t_fixed, _ = best_of(lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N,
+                                              method="hill"),
+                         label="harmonic_psd, 4096 frequencies, Hill route, fixed N")
     print(f"  same at fixed N={N}                 {t_fixed * 1e3:9.1f} ms")
     limit = harmonic._EIG_COND_LIMIT
     harmonic._EIG_COND_LIMIT = -1.0  # force the batched numpy.linalg.solve route
     try:
         t_solve, psd_solve = best_of(
-            lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N)
+            lambda: harmonic_psd(flapping_system(), input_psd, omega, harmonics=N, method="hill")
         )
     finally:
         harmonic._EIG_COND_LIMIT = limit
@@ -113,9 +121,11 @@ def main() -> None:
     print(f"  per-frequency Python loop, N={N}    {t_loop * 1e3:9.1f} ms")
     print(f"  ratio loop / harmonic_psd (fixed N)  {t_loop / t_fixed:9.1f} x")
     print(f"  ratio loop / harmonic_psd (auto N)   {t_loop / t_psd:9.1f} x")
+    print(f"  ratio loop / default route           {t_loop / t_default:9.1f} x")
     scale = np.max(psd_loop)
     print(f"  max |difference| / max: eig {np.max(np.abs(psd.values - psd_loop)) / scale:.1e}, "
-          f"solve {np.max(np.abs(psd_solve.values - psd_loop)) / scale:.1e}")  # fmt: skip
+          f"solve {np.max(np.abs(psd_solve.values - psd_loop)) / scale:.1e}, default "
+          f"{np.max(np.abs(default.values - psd_loop)) / scale:.1e}")  # fmt: skip
 
     driven = lambda: flapping_system().series([FirstOrder(0.5).shaping_filter()])  # noqa: E731
     t_cov, cov = best_of(lambda: covariance(driven(), steps=128), label="covariance, 128 steps")
