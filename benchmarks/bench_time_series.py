@@ -51,11 +51,13 @@ def main() -> None:
     ours, ds = best_of(lambda: time_series_study("articulated", revolutions=200), repeat=2,
                        label="time_series_study, articulated defaults")
     steps, revs = int(ds.attrs["steps_per_rev"]), int(ds.attrs["revolutions"])
-    exact = float(ds["root_moment_exact_rms"])
+    # the innermost joint that carries a moment (a hinge carries none), as lsim's row below
+    root = next(c for c in ds.attrs["channels"].split() if c.startswith("moment_r"))
+    exact = float(ds[f"{root}_exact_rms"])
     print(f"time_series_study: {ds.attrs['elements']} elements, {revs} revs x {steps} "
           f"steps/rev, {len(ds.attrs['channels'].split())} channel kinds: {ours:.2f} s; RMS "
-          f"root moment {float(ds['root_moment_rms']):.4g} +- "
-          f"{float(ds['root_moment_rms_standard_error']):.2g} N m (exact {exact:.4g})")
+          f"moment at the innermost carrying joint ({root}) {float(ds[f'{root}_rms']):.4g} +- "
+          f"{float(ds[f'{root}_rms_standard_error']):.2g} N m (exact {exact:.4g})")
     start = time.perf_counter()
     y = lsim_root_moment(revs, steps, 1)
     theirs = time.perf_counter() - start
